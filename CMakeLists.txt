@@ -1,0 +1,104 @@
+cmake_minimum_required(VERSION 3.20)
+project(posegeo VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the Python module links the static libraries
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(POSEGEO_NATIVE "Build for the host's instruction set (-march=native)" ON)
+option(POSEGEO_TESTS "Build the tests" ON)
+option(POSEGEO_BENCH "Build the benchmarks" ON)
+option(POSEGEO_PYTHON "Build the Python module" ON)
+option(POSEGEO_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(POSEGEO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(spectra QUIET)
+
+# Flags shared by every posegeo target (not by the dependencies).
+add_library(posegeo_flags INTERFACE)
+target_compile_options(posegeo_flags INTERFACE -Wall -Wextra -Wno-unused-parameter)
+if(POSEGEO_NATIVE)
+  target_compile_options(posegeo_flags INTERFACE -march=native)
+endif()
+if(POSEGEO_SANITIZE)
+  target_compile_options(posegeo_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                         -fno-sanitize-recover=undefined)
+  target_link_options(posegeo_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# The library is split into layers; each layer links only the ones above it in
+# the data flow (io -> kinematics -> measures -> learn/experiments), so CMake
+# enforces that nothing downstream is included upstream.
+function(posegeo_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;DEPS" ${ARGN})
+  if(NOT L_SOURCES)  # a layer still being written
+    file(WRITE ${PROJECT_BINARY_DIR}/${name}_empty.cpp "// no sources yet\n")
+    set(L_SOURCES ${PROJECT_BINARY_DIR}/${name}_empty.cpp)
+  endif()
+  add_library(${name} STATIC ${L_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(${name} PUBLIC ${L_DEPS} PRIVATE posegeo_flags)
+endfunction()
+
+file(GLOB POSEGEO_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/io/*.cpp)
+posegeo_layer(posegeo_core SOURCES ${POSEGEO_CORE_SOURCES} DEPS Eigen3::Eigen ZLIB::ZLIB)
+
+file(GLOB POSEGEO_KIN_SOURCES CONFIGURE_DEPENDS src/kinematics/*.cpp)
+posegeo_layer(posegeo_kinematics SOURCES ${POSEGEO_KIN_SOURCES} DEPS posegeo_core)
+
+file(GLOB POSEGEO_MEASURES_SOURCES CONFIGURE_DEPENDS src/measures/*.cpp)
+posegeo_layer(posegeo_measures SOURCES ${POSEGEO_MEASURES_SOURCES}
+              DEPS posegeo_kinematics Ceres::ceres OpenMP::OpenMP_CXX)
+
+file(GLOB POSEGEO_LEARN_SOURCES CONFIGURE_DEPENDS src/learn/*.cpp src/stats/*.cpp)
+posegeo_layer(posegeo_learn SOURCES ${POSEGEO_LEARN_SOURCES} DEPS Eigen3::Eigen)
+if(spectra_FOUND)
+  target_link_libraries(posegeo_learn PUBLIC Spectra::Spectra)
+  target_compile_definitions(posegeo_learn PUBLIC POSEGEO_HAVE_SPECTRA=1)
+endif()
+
+file(GLOB POSEGEO_EXP_SOURCES CONFIGURE_DEPENDS experiments/*.cpp)
+if(POSEGEO_EXP_SOURCES)
+  posegeo_layer(posegeo_experiments SOURCES ${POSEGEO_EXP_SOURCES}
+                DEPS posegeo_measures posegeo_learn nlohmann_json::nlohmann_json)
+  target_compile_definitions(posegeo_experiments PRIVATE
+    POSEGEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
+# Everything, for the CLI, the Python module and the tests.
+add_library(posegeo INTERFACE)
+target_link_libraries(posegeo INTERFACE posegeo_measures posegeo_learn)
+if(TARGET posegeo_experiments)
+  target_link_libraries(posegeo INTERFACE posegeo_experiments)
+endif()
+
+file(GLOB POSEGEO_APP_SOURCES CONFIGURE_DEPENDS apps/posegeo/*.cpp)
+add_executable(posegeo_cli ${POSEGEO_APP_SOURCES})
+set_target_properties(posegeo_cli PROPERTIES OUTPUT_NAME posegeo
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(posegeo_cli PRIVATE posegeo CLI11::CLI11 nlohmann_json::nlohmann_json posegeo_flags)
+
+if(POSEGEO_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(POSEGEO_BENCH)
+  add_subdirectory(bench)
+endif()
+if(POSEGEO_PYTHON AND EXISTS ${PROJECT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
+endif()
+if(POSEGEO_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,84 @@
+// posegeo geodesic: the shortest motion between two poses, written as AMC or BVH.
+#include <iostream>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "posegeo/error.hpp"
+#include "posegeo/geodesic.hpp"
+#include "posegeo/io/amc.hpp"
+#include "posegeo/io/bvh.hpp"
+#include "posegeo/pose_ref.hpp"
+
+namespace posegeo::cli {
+
+namespace {
+
+struct GeodesicArgs {
+  std::string asf, a, b, out;
+  int segments = 10;
+  double source_fps = 120;
+  bool limits = false, line = false, json = false;
+};
+
+bool ends_with(const std::string& s, const std::string& e) {
+  return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
+}
+
+void run_geodesic(const GeodesicArgs& args) {
+  const bool bvh = ends_with(args.out, ".bvh");
+  if (!bvh && !ends_with(args.out, ".amc") && !ends_with(args.out, ".amc.gz"))
+    throw UsageError("--out " + args.out + ": expected a .amc, .amc.gz or .bvh path");
+  check_output_path(args.out);
+  MotionSet set(args.asf, args.source_fps);
+  const Skeleton& s = set.skeleton(parse_pose_ref(args.a).file);
+  Eigen::VectorXd a = set.pose(args.a), b = set.pose(args.b);
+
+  GeodesicOptions o;
+  o.segments = args.segments;
+  o.limits = args.limits;
+  Geodesic g = geodesic(s, a, b, o);
+
+  // A playable motion: the curve's poses with the root at the origin, unrotated.
+  Motion m;
+  m.source = args.out;
+  m.fps = set.motion(parse_pose_ref(args.a).file).fps;
+  m.theta = args.line ? straight_line(a, b, args.segments) : g.curve;
+  m.root = RowMatrixXd::Zero(m.theta.rows(), 6);
+  for (int i = 0; i < m.theta.rows(); ++i) m.frame_numbers.push_back(i + 1);
+  if (bvh)
+    write_bvh(args.out, to_bvh(m, s));
+  else
+    write_amc(args.out, m, s);
+
+  Json out = summary_json(g.summary);
+  out["segments"] = args.segments;
+  out["curve"] = args.line ? "line" : "geodesic";
+  out["out"] = args.out;
+  if (args.json) {
+    print_json(out);
+    return;
+  }
+  std::cout << "geodesic length " << g.summary.length << " (line " << g.summary.line_length << ", ratio "
+            << g.summary.ratio << ", " << g.summary.iterations << " iterations, " << g.summary.status
+            << ")\nwrote " << m.theta.rows() << " frames of the " << (args.line ? "straight line" : "geodesic")
+            << " to " << args.out << '\n';
+}
+
+}  // namespace
+
+void add_geodesic(CLI::App& app) {
+  auto a = std::make_shared<GeodesicArgs>();
+  auto* cmd = app.add_subcommand("geodesic", "The geodesic between two poses, written as a motion");
+  cmd->add_option("--asf", a->asf, "Reference ASF skeleton (default: the .asf beside POSE_A's motion)");
+  cmd->add_option("pose_a", a->a, "First pose, FILE@INDEX (0-based)")->required();
+  cmd->add_option("pose_b", a->b, "Second pose, FILE@INDEX")->required();
+  add_segments_option(cmd, a->segments);
+  cmd->add_option("--out", a->out, "Output motion: .amc, .amc.gz or .bvh")->required();
+  cmd->add_option("--source-fps", a->source_fps, "Frame rate of AMC files (default 120)");
+  cmd->add_flag("--limits", a->limits, "Keep the geodesic inside the ASF joint limits");
+  cmd->add_flag("--line", a->line, "Write the straight line in angle space instead");
+  cmd->add_flag("--json", a->json, "Print one JSON object");
+  cmd->callback([a] { run_geodesic(*a); });
+}
+
+}  // namespace posegeo::cli

@@ -1,0 +1,47 @@
+// posegeo: distances between human poses (Hauberg & Pedersen, AMDO 2012).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <new>
+
+#include "commands.hpp"
+#include "posegeo/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"posegeo: distances between human poses that respect the skeleton"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "posegeo 0.1.0");
+  posegeo::cli::add_info(app);
+  posegeo::cli::add_fk(app);
+  posegeo::cli::add_distance(app);
+  posegeo::cli::add_geodesic(app);
+  posegeo::cli::add_matrix(app);
+  posegeo::cli::add_reproduce(app);
+  try {
+    app.parse(argc, argv);
+    std::cout.flush();
+    if (!std::cout) {
+      std::cerr << "posegeo: cannot write to standard output\n";
+      return 1;
+    }
+    return 0;
+  } catch (const CLI::Success& e) {  // --help, --version
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const posegeo::InputError& e) {
+    std::cerr << "posegeo: " << e.what() << '\n';
+    return 3;
+  } catch (const posegeo::UsageError& e) {
+    std::cerr << "posegeo: " << e.what() << '\n';
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "posegeo: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "posegeo: internal error: " << e.what() << '\n';
+    return 1;
+  }
+}

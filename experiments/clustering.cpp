@@ -1,0 +1,78 @@
+// Experiment 4 (§3.4): unsupervised walk/run separation. For every (walk, run)
+// pair of trials, medoid-shift (Gaussian kernel) on the frames of the two, with
+// the bandwidth searched so that exactly two clusters result; the score is the
+// share of frames in the right cluster under the best matching of clusters to
+// classes. Tasks where no bandwidth gives two clusters are counted, not scored.
+#include <optional>
+
+#include "experiments.hpp"
+#include "posegeo/learn/cluster_accuracy.hpp"
+#include "posegeo/learn/medoid_shift.hpp"
+
+namespace posegeo::experiments {
+
+nlohmann::json run_clustering(const Context& ctx, const FrameSet& set, const Matrices& D) {
+  std::vector<std::array<int, 2>> tasks;
+  for (int w = 0; w < set.trials(); ++w)
+    if (set.trial_class[w] == 0)
+      for (int r = 0; r < set.trials(); ++r)
+        if (set.trial_class[r] == 1) tasks.push_back({w, r});
+  const int n = static_cast<int>(tasks.size());
+
+  std::vector<std::vector<int>> index(n), classes(n);
+  std::vector<double> baseline(n);
+  nlohmann::json task_list = nlohmann::json::array();
+  for (int k = 0; k < n; ++k) {
+    for (int side = 0; side < 2; ++side)
+      for (int f : set.frames_of(tasks[k][side])) {
+        index[k].push_back(f);
+        classes[k].push_back(side);
+      }
+    // All frames in one cluster: the share of the larger trial.
+    baseline[k] = cluster_accuracy(std::vector<int>(index[k].size(), 0), classes[k]);
+    task_list.push_back({ctx.data->entry(set.rows[tasks[k][0]]).trial,
+                         ctx.data->entry(set.rows[tasks[k][1]]).trial});
+  }
+
+  nlohmann::json out = {{"tasks", n},
+                        {"task_trials", task_list},
+                        {"bandwidth_rule", "bandwidth_for_clusters(D, 2): searched until exactly 2 clusters"},
+                        {"baseline", {{"rule", "all frames in one cluster"}, {"mean_accuracy", mean(baseline)},
+                                      {"accuracies", baseline}}}};
+  for (const auto& [metric, M] : D) {
+    std::vector<std::optional<double>> acc(n), bandwidth(n);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(ctx.threads)
+    for (int k = 0; k < n; ++k) {
+      const std::optional<BandwidthSearch> search = bandwidth_for_clusters(submatrix(M, index[k]), 2);
+      if (search && search->result.clusters == 2) {
+        acc[k] = cluster_accuracy(search->result.labels, classes[k]);
+        bandwidth[k] = search->bandwidth;
+      }
+    }
+    std::vector<double> scored, base_same;
+    nlohmann::json accuracies = nlohmann::json::array(), bandwidths = nlohmann::json::array();
+    for (int k = 0; k < n; ++k) {
+      accuracies.push_back(acc[k] ? nlohmann::json(*acc[k]) : nlohmann::json(nullptr));
+      bandwidths.push_back(bandwidth[k] ? nlohmann::json(*bandwidth[k]) : nlohmann::json(nullptr));
+      if (acc[k]) {
+        scored.push_back(*acc[k]);
+        base_same.push_back(baseline[k]);
+      }
+    }
+    nlohmann::json r = {{"tasks_with_two_clusters", static_cast<int>(scored.size())},
+                        {"tasks_without_two_clusters", n - static_cast<int>(scored.size())},
+                        {"accuracies", accuracies},
+                        {"bandwidths", bandwidths}};
+    if (!scored.empty()) {
+      r["mean_accuracy"] = mean(scored);
+      r["median_accuracy"] = quantile(scored, 0.5);
+      r["baseline_same_tasks"] = mean(base_same);
+    } else {
+      r["mean_accuracy"] = nullptr;
+    }
+    out[std::string(metric_name(metric))] = r;
+  }
+  return out;
+}
+
+}  // namespace posegeo::experiments

@@ -1,0 +1,87 @@
+#pragma once
+// What every experiment of `reproduce` shares: the data folder (manifest,
+// skeletons, motions loaded on demand), the options, the reference skeleton for
+// cross-trial work, and small helpers.
+#include <Eigen/Core>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "posegeo/data_path.hpp"
+#include "posegeo/measures.hpp"
+#include "posegeo/motion.hpp"
+#include "posegeo/pairwise.hpp"
+#include "posegeo/reproduce.hpp"
+#include "posegeo/skeleton.hpp"
+
+namespace posegeo::experiments {
+
+class DataSet {
+ public:
+  explicit DataSet(std::string dir);
+
+  const std::string& dir() const { return dir_; }
+  const std::vector<ManifestEntry>& manifest() const { return manifest_; }
+  int size() const { return static_cast<int>(manifest_.size()); }
+  const ManifestEntry& entry(int row) const { return manifest_.at(row); }
+  std::string path(const std::string& relative) const { return dir_ + "/" + relative; }
+
+  // The skeleton of an ASF path relative to the folder (read once).
+  const Skeleton& skeleton(const std::string& asf);
+  const Skeleton& skeleton_of(int row) { return skeleton(entry(row).asf); }
+  // The same for a trial already loaded, without touching the cache (thread-safe).
+  const Skeleton& skeleton_of_loaded(int row) const { return *skeletons_.at(entry(row).asf); }
+
+  // Reads the motions of `rows` not read yet, in parallel over trials.
+  void load(const std::vector<int>& rows, int threads);
+  bool loaded(int row) const { return motions_.at(row) != nullptr; }
+  // A loaded motion, on its own skeleton.
+  const Motion& motion(int row) const;
+  // Where a motion's frame count differs from the manifest's `frames`.
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+ private:
+  std::string dir_;
+  std::vector<ManifestEntry> manifest_;
+  std::map<std::string, std::unique_ptr<Skeleton>> skeletons_;
+  std::vector<std::unique_ptr<Motion>> motions_;
+  std::vector<std::string> warnings_;
+};
+
+struct Context {
+  ReproduceOptions options;
+  DataSet* data = nullptr;
+  int threads = 1;                  // resolved: never 0
+  std::string reference_asf;        // relative path of the reference skeleton
+  const Skeleton* reference = nullptr;
+  std::string figures_data_dir;     // OUT/figures-data
+
+  void say(const std::string& line) const;
+  PairwiseOptions pairwise(Metric m, bool with_progress = false) const;
+  // The measures compared in experiments 3 and 4: angle, position, spheres,
+  // geodesic-approx, and geodesic when options.exact.
+  std::vector<Metric> compared_metrics() const;
+};
+
+// Seconds since `start`.
+double seconds_since(std::chrono::steady_clock::time_point start);
+
+// Order statistics of a sample (linear interpolation between order statistics,
+// numpy's default): q in [0, 1].
+double quantile(std::vector<double> values, double q);
+double mean(const std::vector<double>& values);
+
+// A motion's rows `frames`, read by bone name onto `to`.
+RowMatrixXd frames_on(const Motion& motion, const Skeleton& from, const Skeleton& to,
+                      const std::vector<int>& frames);
+
+nlohmann::json skipped(const std::string& reason);
+std::vector<std::string> trial_ids(const DataSet& data, const std::vector<int>& rows);
+
+// The number of threads `threads` stands for (0 = all cores).
+int resolve_threads(int threads);
+
+}  // namespace posegeo::experiments

@@ -1,0 +1,45 @@
+#pragma once
+// Frames of several trials on the reference skeleton, with a class per trial and
+// one distance matrix per measure over all of them (experiments 2ab, 3, 4 index
+// into these matrices instead of recomputing distances).
+#include <Eigen/Core>
+#include <functional>
+#include <map>
+#include <vector>
+
+#include "context.hpp"
+
+namespace posegeo::experiments {
+
+struct FrameSet {
+  std::vector<int> rows;         // manifest rows of the trials
+  std::vector<int> trial_class;  // per trial (e.g. 0 = walk, 1 = run)
+  std::vector<int> begin;        // trial t owns frames begin[t] .. begin[t+1]−1
+  std::vector<int> frame_index;  // per frame: its 0-based index in its trial
+  std::vector<int> frame_trial;  // per frame: its trial (index into rows)
+  RowMatrixXd theta;             // frames × dofs, on the reference skeleton
+
+  int trials() const { return static_cast<int>(rows.size()); }
+  int frames() const { return static_cast<int>(theta.rows()); }
+  std::vector<int> frames_of(int trial) const;
+  std::vector<int> frame_classes() const;  // per frame: the class of its trial
+};
+
+// Every `step(row)`-th frame from index 0 of each trial (loads what is missing).
+FrameSet build_frame_set(Context& ctx, const std::vector<int>& rows, const std::vector<int>& classes,
+                         const std::function<int(int row)>& step);
+
+// The same, with the step of conventions.md's --fps (fps_step of the trial's fps).
+FrameSet frame_set_at_fps(Context& ctx, const std::vector<int>& rows, const std::vector<int>& classes,
+                          double fps);
+FrameSet frame_set_with_stride(Context& ctx, const std::vector<int>& rows,
+                               const std::vector<int>& classes, int stride);
+
+using Matrices = std::map<Metric, Eigen::MatrixXd>;
+// One pairwise matrix per measure over all frames of the set.
+Matrices distance_matrices(const Context& ctx, const FrameSet& set, const std::vector<Metric>& metrics);
+
+// The submatrix of `D` at `index` × `index`.
+Eigen::MatrixXd submatrix(const Eigen::MatrixXd& D, const std::vector<int>& index);
+
+}  // namespace posegeo::experiments

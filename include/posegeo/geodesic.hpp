@@ -1,0 +1,68 @@
+#pragma once
+// The geodesic on the kinematic manifold M = {F(θ)}: the discrete curve θ₀…θ_N
+// (ends fixed) minimising E = Σₙ ‖F(θₙ₋₁) − F(θₙ)‖², started from the straight
+// line, by a trust-region method (Ceres). Shaped after Ceres' Options/Summary.
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+
+#include "posegeo/motion.hpp"
+#include "posegeo/skeleton.hpp"
+
+namespace posegeo {
+
+// Who minimises E: Ceres (the reference: Levenberg–Marquardt, sparse normal
+// Cholesky) or posegeo's own Levenberg–Marquardt on the block-tridiagonal normal
+// equations (the same steps and stopping rules, several times faster).
+enum class GeodesicSolver { Ceres, BlockTridiagonal };
+// The linear solver Ceres uses for each step (Auto: sparse normal Cholesky when
+// Ceres has a sparse library, else dense normal Cholesky).
+enum class CeresLinearSolver { Auto, DenseNormalCholesky, DenseQR, SparseNormalCholesky };
+
+// "ceres", "block-tridiagonal"; parse throws UsageError listing both.
+std::string_view geodesic_solver_name(GeodesicSolver solver);
+GeodesicSolver parse_geodesic_solver(std::string_view name);
+
+struct GeodesicOptions {
+  int segments = 10;          // N ≥ 1 (at most 1000000)
+  bool limits = false;        // interior points inside [min(lo,θ₀,θ_N), max(hi,θ₀,θ_N)] per dof
+  int max_iterations = 200;   // trust-region steps
+  double function_tolerance = 1e-12;  // relative decrease of E that counts as converged
+  double gradient_tolerance = 1e-12;
+  double parameter_tolerance = 1e-12;
+  GeodesicSolver solver = GeodesicSolver::BlockTridiagonal;
+  CeresLinearSolver ceres_linear_solver = CeresLinearSolver::Auto;  // solver == Ceres only
+  // Checks the options; on failure writes the reason to *error (if given) and returns false.
+  bool IsValid(std::string* error) const;
+};
+
+struct GeodesicSummary {
+  double length = 0;       // Σ ‖F(θₙ₋₁) − F(θₙ)‖ along the geodesic
+  double line_length = 0;  // the same along the straight line (= geodesic-approx)
+  double ratio = 1;        // length / line_length (1 when line_length = 0)
+  double energy = 0;       // E of the geodesic, never above line_energy
+  double line_energy = 0;
+  int iterations = 0;      // trust-region steps tried, accepted or not (Ceres: iterations.size() − 1)
+  int successful_steps = 0;  // of those, the accepted ones
+  bool converged = false;
+  std::string status;      // "converged", "max_iterations", "identical_poses", "failed"
+  std::string message;     // the solver's own words
+  double seconds = 0;      // the solve alone
+};
+
+struct Geodesic {
+  RowMatrixXd curve;  // (segments + 1) × dofs, curve.row(0) = a, curve.row(N) = b
+  GeodesicSummary summary;
+};
+
+Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
+                  const Eigen::Ref<const Eigen::VectorXd>& b, const GeodesicOptions& options = {});
+
+// θₙ = a + (n/N)(b − a), n = 0…N: (N + 1) × dofs.
+RowMatrixXd straight_line(const Eigen::Ref<const Eigen::VectorXd>& a,
+                          const Eigen::Ref<const Eigen::VectorXd>& b, int segments);
+// Σ ‖F(θₙ₋₁) − F(θₙ)‖ and Σ ‖F(θₙ₋₁) − F(θₙ)‖² of a discrete curve (rows are poses).
+double curve_length(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& curve);
+double curve_energy(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& curve);
+
+}  // namespace posegeo

@@ -1,0 +1,51 @@
+#pragma once
+// Biovision Hierarchy reader and writer. A BVH carries its own skeleton; posegeo
+// keeps it in this plain form (joints with offsets and channels).
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "posegeo/motion.hpp"
+#include "posegeo/skeleton.hpp"
+
+namespace posegeo {
+
+enum class BvhChannel : unsigned char { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
+
+struct BvhJoint {
+  std::string name;          // End Sites are named "<parent>_end"
+  int parent = -1;
+  bool end_site = false;
+  Eigen::Vector3d offset{0, 0, 0};
+  std::vector<BvhChannel> channels;
+  int channel_offset = 0;    // index of the first channel in a frame row
+};
+
+struct BvhMotion {
+  std::string source;
+  std::vector<BvhJoint> joints;  // file order, End Sites included
+  int channels = 0;              // values per frame
+  double frame_time = 1.0 / 120.0;
+  RowMatrixXd values;            // frames × channels, as in the file (degrees, lengths)
+
+  int frames() const { return static_cast<int>(values.rows()); }
+  double fps() const { return 1.0 / frame_time; }
+  int num_joints() const { return static_cast<int>(joints.size()); }
+  // Rotation channels of every joint but the root (conventions.md, `info`).
+  int rotation_dofs() const;
+  // Global positions of every joint (End Sites included) of one frame: joints × 3.
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> positions(int frame) const;
+};
+
+BvhMotion read_bvh(const std::string& path);
+BvhMotion parse_bvh(std::string_view text, const std::string& name);
+
+// Converts an ASF skeleton and its motion to BVH: one JOINT per bone at the bone's
+// start, ZXY rotation channels, End Sites at leaf bone ends, so the BVH's joint
+// positions are exactly the ASF joint positions of F(θ).
+BvhMotion to_bvh(const Motion& motion, const Skeleton& skeleton);
+void write_bvh(const std::string& path, const BvhMotion& bvh);
+std::string format_bvh(const BvhMotion& bvh);
+
+}  // namespace posegeo

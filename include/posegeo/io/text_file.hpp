@@ -1,0 +1,16 @@
+#pragma once
+// Whole-file reading (gzip transparently) and atomic writing.
+#include <string>
+
+namespace posegeo {
+
+// Reads a file whole; gzip data (by magic bytes) is inflated. Throws InputError
+// naming the file when it cannot be read or is corrupt.
+std::string read_file(const std::string& path);
+
+// Writes `contents` to a temporary file beside `path`, then renames it over
+// `path`: readers see the old file or the whole new one, never a part. A failure
+// leaves any existing file untouched and throws InputError naming `path`.
+void write_file_atomic(const std::string& path, const std::string& contents);
+
+}  // namespace posegeo

@@ -1,0 +1,30 @@
+#pragma once
+// Distance matrices over many poses, multi-threaded, the same bits for any
+// thread count.
+#include <Eigen/Core>
+#include <cstddef>
+#include <functional>
+
+#include "posegeo/measures.hpp"
+#include "posegeo/motion.hpp"
+#include "posegeo/skeleton.hpp"
+
+namespace posegeo {
+
+struct PairwiseOptions {
+  Metric metric = Metric::GeodesicApprox;
+  int segments = 10;
+  bool limits = false;  // geodesic only
+  int threads = 0;      // 0 = all cores
+  // Called now and then from one thread with (pairs done, pairs in all).
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+// Symmetric n × n matrix of the measure between the rows of `thetas` (n × dofs), zero diagonal.
+Eigen::MatrixXd pairwise_distances(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas,
+                                   const PairwiseOptions& options = {});
+// na × nb matrix between the rows of `a` and of `b`.
+Eigen::MatrixXd cross_distances(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& a,
+                                const Eigen::Ref<const RowMatrixXd>& b, const PairwiseOptions& options = {});
+
+}  // namespace posegeo

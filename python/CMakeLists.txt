@@ -1,0 +1,78 @@
+# The Python module `posegeo` (pybind11). Builds ${CMAKE_BINARY_DIR}/python/posegeo/,
+# a complete package (pure-Python files, stubs and _posegeo*.so), so that
+#   PYTHONPATH=build/python /usr/bin/python3 -c "import posegeo"
+# works right after the top-level build.
+
+# Debian's interpreter is the one with numpy; the first `python3` on PATH may
+# not be. A user (or scikit-build-core) setting Python_EXECUTABLE wins.
+if(NOT DEFINED Python_EXECUTABLE AND NOT DEFINED PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter for the posegeo module")
+endif()
+if(DEFINED Python_EXECUTABLE AND NOT DEFINED PYTHON_EXECUTABLE)
+  set(PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE FILEPATH "Python interpreter (pybind11's classic mode)")
+endif()
+
+# FindPython first: pybind11 then uses it (its "new" mode) instead of FindPythonLibsNew.
+find_package(Python 3.8 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG QUIET)
+if(NOT pybind11_FOUND)
+  # pip's pybind11 (e.g. in an isolated `pip install .` build) knows where its CMake files are.
+  execute_process(COMMAND ${Python_EXECUTABLE} -m pybind11 --cmakedir
+                  OUTPUT_VARIABLE _posegeo_pybind11_dir OUTPUT_STRIP_TRAILING_WHITESPACE
+                  RESULT_VARIABLE _posegeo_pybind11_rc ERROR_QUIET)
+  if(_posegeo_pybind11_rc EQUAL 0)
+    set(pybind11_DIR ${_posegeo_pybind11_dir})
+  endif()
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+endif()
+
+set(POSEGEO_PY_OUT ${CMAKE_BINARY_DIR}/python/posegeo)
+
+file(GLOB POSEGEO_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+pybind11_add_module(_posegeo MODULE ${POSEGEO_PY_SOURCES})
+target_include_directories(_posegeo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(_posegeo PRIVATE posegeo posegeo_flags)
+target_compile_definitions(_posegeo PRIVATE POSEGEO_VERSION="${PROJECT_VERSION}")
+set_target_properties(_posegeo PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${POSEGEO_PY_OUT}
+  LIBRARY_OUTPUT_DIRECTORY_DEBUG ${POSEGEO_PY_OUT}
+  LIBRARY_OUTPUT_DIRECTORY_RELEASE ${POSEGEO_PY_OUT}
+  LIBRARY_OUTPUT_DIRECTORY_RELWITHDEBINFO ${POSEGEO_PY_OUT}
+  LIBRARY_OUTPUT_DIRECTORY_MINSIZEREL ${POSEGEO_PY_OUT})
+
+# The pure-Python part of the package, copied beside the module at build time
+# (so edits show up after `cmake --build`, not only after a re-configure).
+file(GLOB POSEGEO_PY_FILES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/posegeo/*.py ${CMAKE_CURRENT_SOURCE_DIR}/posegeo/*.pyi
+     ${CMAKE_CURRENT_SOURCE_DIR}/posegeo/py.typed)
+set(_posegeo_py_copies)
+foreach(src ${POSEGEO_PY_FILES})
+  get_filename_component(name ${src} NAME)
+  add_custom_command(OUTPUT ${POSEGEO_PY_OUT}/${name}
+                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${src} ${POSEGEO_PY_OUT}/${name}
+                     DEPENDS ${src} VERBATIM)
+  list(APPEND _posegeo_py_copies ${POSEGEO_PY_OUT}/${name})
+endforeach()
+add_custom_target(posegeo_python_files ALL DEPENDS ${_posegeo_py_copies})
+add_dependencies(_posegeo posegeo_python_files)
+
+# Installation. `pip install .` (scikit-build-core, SKBUILD set) takes the
+# Python files from python/posegeo (pyproject's wheel.packages) and the module
+# from here. A plain `cmake --install` installs the package only when asked to,
+# with -DPOSEGEO_PYTHON_INSTALL_DIR=<site-packages>.
+set(POSEGEO_PYTHON_INSTALL_DIR "" CACHE PATH "Where `cmake --install` puts the posegeo package (empty: nowhere)")
+if(SKBUILD)
+  install(TARGETS _posegeo LIBRARY DESTINATION posegeo COMPONENT python)
+elseif(POSEGEO_PYTHON_INSTALL_DIR)
+  install(TARGETS _posegeo LIBRARY DESTINATION ${POSEGEO_PYTHON_INSTALL_DIR}/posegeo COMPONENT python)
+  install(FILES ${POSEGEO_PY_FILES} DESTINATION ${POSEGEO_PYTHON_INSTALL_DIR}/posegeo COMPONENT python)
+endif()
+
+if(POSEGEO_TESTS)
+  add_test(NAME python_tests
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;POSEGEO_CLI=$<TARGET_FILE:posegeo_cli>;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
+    TIMEOUT 600)
+endif()

@@ -1,0 +1,250 @@
+// Measures, the geodesic, distance matrices.
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include <exception>
+#include <mutex>
+
+#include "bindings.hpp"
+#include "posegeo/geodesic.hpp"
+#include "posegeo/measures.hpp"
+#include "posegeo/pairwise.hpp"
+
+namespace posegeo::python {
+
+namespace {
+
+void check_segments(int segments) {
+  if (segments < 1) value_error("segments must be at least 1 (got " + std::to_string(segments) + ")");
+}
+
+std::vector<std::string> metric_names() {
+  std::vector<std::string> names;
+  for (Metric m : all_metrics()) names.emplace_back(metric_name(m));
+  return names;
+}
+
+// The `geodesic` object of the CLI's JSON (cli.md), plus line_energy and message.
+py::dict report(const GeodesicSummary& g, int segments) {
+  py::dict d;
+  d["length"] = g.length;
+  d["line_length"] = g.line_length;
+  d["ratio"] = g.ratio;
+  d["energy"] = g.energy;
+  d["line_energy"] = g.line_energy;
+  d["iterations"] = g.iterations;
+  d["converged"] = g.converged;
+  d["status"] = g.status;
+  d["message"] = g.message;
+  d["seconds"] = g.seconds;
+  d["segments"] = segments;
+  return d;
+}
+
+double distance_of(const Skeleton& s, const CArray& a, const CArray& b, const std::string& metric, int segments,
+                   bool limits) {
+  Metric m = parse_metric(metric);
+  check_segments(segments);
+  auto x = as_pose(a, s, "a");
+  auto y = as_pose(b, s, "b");
+  MeasureOptions o;
+  o.segments = segments;
+  o.limits = limits;
+  py::gil_scoped_release release;
+  return distance(s, m, x, y, o);
+}
+
+py::dict distances_of(const Skeleton& s, const CArray& a, const CArray& b, const std::string& metrics,
+                      int segments, bool limits) {
+  std::vector<Metric> list = parse_metric_list(metrics);
+  check_segments(segments);
+  auto x = as_pose(a, s, "a");
+  auto y = as_pose(b, s, "b");
+  MeasureOptions o;
+  o.segments = segments;
+  o.limits = limits;
+  std::vector<double> values(list.size());
+  {
+    py::gil_scoped_release release;
+    for (std::size_t i = 0; i < list.size(); ++i) values[i] = distance(s, list[i], x, y, o);
+  }
+  py::dict d;
+  for (std::size_t i = 0; i < list.size(); ++i) d[py::str(std::string(metric_name(list[i])))] = values[i];
+  return d;
+}
+
+py::tuple geodesic_of(const Skeleton& s, const CArray& a, const CArray& b, int segments, bool limits, bool line,
+                      int max_iterations) {
+  check_segments(segments);
+  auto x = as_pose(a, s, "a");
+  auto y = as_pose(b, s, "b");
+  GeodesicOptions o;
+  o.segments = segments;
+  o.limits = limits;
+  o.max_iterations = max_iterations;
+  std::string why;
+  if (!o.IsValid(&why)) value_error(why);
+  Geodesic g;
+  {
+    py::gil_scoped_release release;
+    g = geodesic(s, x, y, o);
+    if (line) g.curve = straight_line(x, y, segments);
+  }
+  return py::make_tuple(to_numpy(g.curve), report(g.summary, segments));
+}
+
+// Options of the matrix functions; a Python progress callback is called with the
+// GIL taken, and its exception (or a Ctrl-C) is raised once the matrix is done.
+struct MatrixCall {
+  PairwiseOptions options;
+  std::optional<py::function> callback;  // owned here, touched only with the GIL
+  std::exception_ptr error;
+  std::mutex mutex;
+
+  MatrixCall(const std::string& metric, int segments, bool limits, int threads, std::optional<py::function> progress)
+      : callback(std::move(progress)) {
+    options.metric = parse_metric(metric);
+    check_segments(segments);
+    if (threads < 0) value_error("threads must be 0 (all cores) or positive (got " + std::to_string(threads) + ")");
+    options.segments = segments;
+    options.limits = limits;
+    options.threads = threads;
+    if (callback) {
+      // Copies of this std::function (inside the library) hold only `this`.
+      options.progress = [this](std::size_t done, std::size_t total) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (error) return;
+        py::gil_scoped_acquire gil;
+        try {
+          if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+          (*callback)(done, total);
+        } catch (...) {
+          error = std::current_exception();
+        }
+      };
+    }
+  }
+  void rethrow() {
+    if (error) std::rethrow_exception(error);
+  }
+};
+
+py::array pairwise_of(const Skeleton& s, const CArray& thetas, const std::string& metric, int segments,
+                      bool limits, int threads, std::optional<py::function> progress) {
+  MatrixCall call(metric, segments, limits, threads, std::move(progress));
+  auto T = as_poses(thetas, s, "thetas");
+  Eigen::MatrixXd D;
+  {
+    py::gil_scoped_release release;
+    D = pairwise_distances(s, T, call.options);
+  }
+  call.rethrow();
+  return symmetric_to_numpy(std::move(D));
+}
+
+py::array cross_of(const Skeleton& s, const CArray& a, const CArray& b, const std::string& metric, int segments,
+                   bool limits, int threads, std::optional<py::function> progress) {
+  MatrixCall call(metric, segments, limits, threads, std::move(progress));
+  auto A = as_poses(a, s, "a");
+  auto B = as_poses(b, s, "b");
+  Eigen::MatrixXd D;
+  {
+    py::gil_scoped_release release;
+    D = cross_distances(s, A, B, call.options);
+  }
+  call.rethrow();
+  return to_numpy(std::move(D));
+}
+
+}  // namespace
+
+void init_measures(py::module_& m) {
+  m.attr("metrics") = metric_names();
+
+  m.def("distance", &distance_of, py::arg("skeleton"), py::arg("a"), py::arg("b"),
+        py::arg("metric") = "geodesic-approx", py::arg("segments") = 10, py::arg("limits") = false,
+        R"doc(distance(skeleton, a, b, metric='geodesic-approx', segments=10, limits=False) -> float
+
+The distance between poses `a` and `b` (each (dofs,), radians) by one measure
+of :data:`metrics`:
+
+- ``angle``: ‖θ₁ − θ₂‖ (radians)
+- ``position``: ‖F(θ₁) − F(θ₂)‖
+- ``spheres``: sqrt(Σ_b (l_b·∠(u_b¹, u_b²))²)
+- ``geodesic-approx``: length of F along the straight line in angle space, `segments` pieces
+- ``geodesic``: length of the discrete geodesic of `segments` pieces (`limits`: inside the
+  ASF joint limits)
+
+All but ``angle`` are in the ASF length unit, on the pose-only F.)doc");
+
+  m.def("distances", &distances_of, py::arg("skeleton"), py::arg("a"), py::arg("b"), py::arg("metrics") = "all",
+        py::arg("segments") = 10, py::arg("limits") = false,
+        R"doc(distances(skeleton, a, b, metrics='all', segments=10, limits=False) -> dict
+
+Several measures at once: `metrics` is 'all' or a comma list of names; returns
+{name: distance}, like the ``distances`` object of ``posegeo distance --json``.)doc");
+
+  m.def("geodesic", &geodesic_of, py::arg("skeleton"), py::arg("a"), py::arg("b"), py::arg("segments") = 10,
+        py::arg("limits") = false, py::arg("line") = false, py::arg("max_iterations") = 200,
+        R"doc(geodesic(skeleton, a, b, segments=10, limits=False, line=False, max_iterations=200) -> (curve, report)
+
+The discrete geodesic θ₀…θ_N between poses `a` and `b` (N = `segments`): the
+curve with fixed ends minimising Σ‖F(θₙ₋₁) − F(θₙ)‖², started from the straight
+line (trust region, Ceres; computed without the GIL).
+
+Returns `curve`, an (N+1) × dofs array (row 0 is `a`, row N is `b`), and a dict
+with the keys of the CLI's ``geodesic`` object: length, line_length, ratio,
+energy, iterations, converged, seconds, status (plus line_energy, message,
+segments). `limits` keeps the interior points inside the ASF joint limits
+(widened to the end poses). `line=True` returns the straight line as the curve
+(what ``posegeo geodesic --line`` writes); the report is still the geodesic's.)doc");
+
+  m.def(
+      "straight_line",
+      [](const CArray& a, const CArray& b, int segments) {
+        check_segments(segments);
+        auto x = as_vector(a, "a");
+        auto y = as_vector(b, "b", x.size());
+        return to_numpy(straight_line(x, y, segments));
+      },
+      py::arg("a"), py::arg("b"), py::arg("segments") = 10,
+      "straight_line(a, b, segments=10) -> ndarray\n\nθₙ = a + (n/N)(b − a), n = 0…N: (N+1) × dofs.");
+  m.def(
+      "curve_length",
+      [](const Skeleton& s, const CArray& curve) {
+        auto C = as_poses(curve, s, "curve");
+        py::gil_scoped_release release;
+        return curve_length(s, C);
+      },
+      py::arg("skeleton"), py::arg("curve"),
+      "curve_length(skeleton, curve) -> float\n\nΣ‖F(θₙ₋₁) − F(θₙ)‖ along a discrete curve (rows are poses).");
+  m.def(
+      "curve_energy",
+      [](const Skeleton& s, const CArray& curve) {
+        auto C = as_poses(curve, s, "curve");
+        py::gil_scoped_release release;
+        return curve_energy(s, C);
+      },
+      py::arg("skeleton"), py::arg("curve"),
+      "curve_energy(skeleton, curve) -> float\n\nΣ‖F(θₙ₋₁) − F(θₙ)‖² along a discrete curve (rows are poses).");
+
+  m.def("pairwise", &pairwise_of, py::arg("skeleton"), py::arg("thetas"), py::arg("metric") = "geodesic-approx",
+        py::arg("segments") = 10, py::arg("limits") = false, py::arg("threads") = 0,
+        py::arg("progress") = py::none(),
+        R"doc(pairwise(skeleton, thetas, metric='geodesic-approx', segments=10, limits=False, threads=0, progress=None) -> ndarray
+
+The symmetric n × n matrix (zero diagonal, C order) of `metric` between the rows
+of `thetas` (n × dofs): the same numbers as ``posegeo matrix``, bit for bit, for
+any thread count. `threads` = 0 uses all cores; the GIL is released.
+`progress(done, total)`, if given, is called now and then.)doc");
+
+  m.def("cross", &cross_of, py::arg("skeleton"), py::arg("a"), py::arg("b"), py::arg("metric") = "geodesic-approx",
+        py::arg("segments") = 10, py::arg("limits") = false, py::arg("threads") = 0,
+        py::arg("progress") = py::none(),
+        R"doc(cross(skeleton, a, b, metric='geodesic-approx', segments=10, limits=False, threads=0, progress=None) -> ndarray
+
+The na × nb matrix of `metric` between the rows of `a` (na × dofs) and of `b`
+(nb × dofs). Options as for :func:`pairwise`.)doc");
+}
+
+}  // namespace posegeo::python

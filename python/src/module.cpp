@@ -1,0 +1,17 @@
+// The extension module posegeo._posegeo; the package posegeo re-exports it.
+#include "bindings.hpp"
+
+PYBIND11_MODULE(_posegeo, m) {
+  using namespace posegeo::python;
+  m.doc() = "posegeo: spatial measures between human poses (compiled part; use the `posegeo` package).";
+  m.attr("__version__") = POSEGEO_VERSION;
+  // numpy is needed by every array argument; fail at import, not at first use.
+  py::module_::import("numpy");
+  init_errors(m);
+  init_skeleton(m);
+  init_kinematics(m);
+  init_io(m);
+  init_measures(m);
+  init_learn(m);
+  init_data(m);
+}

@@ -1,0 +1,41 @@
+#include "posegeo/motion.hpp"
+
+#include <cmath>
+
+#include "posegeo/error.hpp"
+
+namespace posegeo {
+
+Motion retarget(const Motion& motion, const Skeleton& from, const Skeleton& to) {
+  std::string why;
+  if (!same_topology(from, to, &why))
+    throw InputError(motion.source, 0,
+                     "skeleton " + from.source + " does not match " + to.source + ": " + why);
+  if (motion.dofs() != from.dofs)
+    throw InputError(motion.source, 0, "motion has " + std::to_string(motion.dofs()) +
+                                           " dofs, its skeleton " + std::to_string(from.dofs));
+  Motion out = motion;
+  out.theta.resize(motion.frames(), to.dofs);
+  for (const Bone& bt : to.bones) {
+    const Bone& bf = from.bones[from.find_bone(bt.name)];
+    for (std::size_t k = 0; k < bt.dofs.size(); ++k)
+      out.theta.col(bt.dof_offset + k) = motion.theta.col(bf.dof_offset + k);
+  }
+  return out;
+}
+
+std::vector<int> select_frames(int frames, int begin, int end, int step) {
+  std::vector<int> idx;
+  if (step < 1) step = 1;
+  if (end > frames) end = frames;
+  for (int i = begin; i < end; i += step) idx.push_back(i);
+  return idx;
+}
+
+int fps_step(double source_fps, double fps) {
+  if (!(fps > 0) || !std::isfinite(fps)) throw UsageError("--fps must be a positive number");
+  int step = static_cast<int>(std::lround(source_fps / fps));
+  return step < 1 ? 1 : step;
+}
+
+}  // namespace posegeo

@@ -1,0 +1,473 @@
+#include "posegeo/io/bvh.hpp"
+
+#include <Eigen/Geometry>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <stdexcept>
+
+#include "gzip.hpp"
+#include "posegeo/error.hpp"
+#include "posegeo/io/text_file.hpp"
+#include "text_scan.hpp"
+
+namespace posegeo {
+namespace {
+
+using scan::is_space;
+using scan::Num;
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+// A limit on channels per joint and on joints, so that counts in a file cannot
+// make us allocate without bound (CHANNELS needs its names written out anyway).
+constexpr int kMaxChannelsPerJoint = 6;
+
+const char* const kChannelNames[6] = {"Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
+
+int channel_index(std::string_view tok) {
+  for (int i = 0; i < 6; ++i)
+    if (scan::iequals(tok, kChannelNames[i])) return i;
+  return -1;
+}
+
+// Whitespace-separated tokens over the whole text, with line numbers.
+class TokenStream {
+ public:
+  explicit TokenStream(std::string_view text) : p_(text.data()), end_(text.data() + text.size()) {}
+  bool next(std::string_view& tok) {
+    while (p_ < end_ && (is_space(*p_) || *p_ == '\n')) {
+      if (*p_ == '\n') ++line_;
+      ++p_;
+    }
+    if (p_ >= end_) return false;
+    const char* b = p_;
+    while (p_ < end_ && !is_space(*p_) && *p_ != '\n') ++p_;
+    tok = std::string_view(b, static_cast<std::size_t>(p_ - b));
+    tok_line_ = line_;
+    return true;
+  }
+  // Peeks without consuming.
+  bool peek(std::string_view& tok) {
+    const char* p = p_;
+    long line = line_, tl = tok_line_;
+    bool ok = next(tok);
+    p_ = p;
+    line_ = line;
+    tok_line_ = tl;
+    return ok;
+  }
+  // Moves past the end of the current line.
+  void skip_line() {
+    while (p_ < end_ && *p_ != '\n') ++p_;
+    if (p_ < end_) {
+      ++p_;
+      ++line_;
+    }
+  }
+  long tok_line() const { return tok_line_; }
+  long line() const { return line_; }
+  const char* pos() const { return p_; }
+  const char* end() const { return end_; }
+
+ private:
+  const char* p_;
+  const char* end_;
+  long line_ = 1;
+  long tok_line_ = 1;
+};
+
+class BvhParser {
+ public:
+  BvhParser(std::string_view text, const std::string& name) : text_(text), ts_(text) { bvh_.source = name; }
+  BvhMotion run();
+
+ private:
+  [[noreturn]] void fail(const std::string& msg) const { throw InputError(bvh_.source, ts_.tok_line(), msg); }
+  [[noreturn]] void fail_at(long line, const std::string& msg) const { throw InputError(bvh_.source, line, msg); }
+  std::string_view need(const char* what) {
+    std::string_view tok;
+    if (!ts_.next(tok)) fail_at(ts_.line(), std::string("unexpected end of file: expected ") + what);
+    return tok;
+  }
+  double number(const char* what) {
+    std::string_view tok = need(what);
+    double v = 0;
+    Num st = scan::parse_double(tok, v);
+    if (st != Num::ok) fail(std::string(what) + ": " + scan::number_message(st, tok));
+    return v;
+  }
+  void open_joint(const std::string& name, bool end_site);
+  void hierarchy();
+  void motion();
+
+  std::string_view text_;
+  TokenStream ts_;
+  BvhMotion bvh_;
+  std::vector<int> open_;        // joints whose '{' is not closed yet
+  std::vector<long> open_line_;  // where they were opened
+  std::vector<bool> has_offset_, has_channels_;
+};
+
+void BvhParser::open_joint(const std::string& name, bool end_site) {
+  std::string_view tok = need("'{'");
+  if (tok != "{") fail("expected '{' after " + (end_site ? std::string("End Site") : "joint '" + name + "'") +
+                       ", found " + scan::quote(tok));
+  BvhJoint j;
+  j.name = name;
+  j.parent = open_.empty() ? -1 : open_.back();
+  j.end_site = end_site;
+  open_.push_back(static_cast<int>(bvh_.joints.size()));
+  open_line_.push_back(ts_.tok_line());
+  bvh_.joints.push_back(std::move(j));
+  has_offset_.push_back(false);
+  has_channels_.push_back(false);
+}
+
+void BvhParser::hierarchy() {
+  std::string_view tok;
+  if (!ts_.next(tok)) fail_at(1, "empty file");
+  if (!scan::iequals(tok, "HIERARCHY")) fail("expected HIERARCHY, found " + scan::quote(tok));
+  bool have_root = false;
+  for (;;) {
+    if (!ts_.next(tok)) {
+      if (!open_.empty())
+        fail_at(ts_.line(), "unexpected end of file: missing '}' for '" + bvh_.joints[open_.back()].name +
+                                "' (opened at line " + std::to_string(open_line_.back()) + ")");
+      fail_at(ts_.line(), "unexpected end of file: no MOTION section");
+    }
+    if (scan::iequals(tok, "ROOT")) {
+      if (have_root) fail(open_.empty() ? "a second ROOT (posegeo reads one skeleton per file)" : "ROOT inside a joint");
+      have_root = true;
+      open_joint(std::string(need("a ROOT name")), false);
+    } else if (scan::iequals(tok, "JOINT")) {
+      if (open_.empty()) fail(have_root ? "JOINT after the ROOT's closing '}'" : "JOINT before ROOT");
+      if (bvh_.joints[open_.back()].end_site) fail("JOINT inside an End Site");
+      std::string_view name = need("a JOINT name");
+      if (name == "{") fail("JOINT needs a name before '{'");
+      open_joint(std::string(name), false);
+    } else if (scan::iequals(tok, "End")) {
+      std::string_view site = need("'Site'");
+      if (!scan::iequals(site, "Site")) fail("expected 'End Site', found 'End " + std::string(site.substr(0, 40)) + "'");
+      if (open_.empty()) fail("End Site outside a joint");
+      if (bvh_.joints[open_.back()].end_site) fail("End Site inside an End Site");
+      open_joint(bvh_.joints[open_.back()].name + "_end", true);
+    } else if (scan::iequals(tok, "OFFSET")) {
+      if (open_.empty()) fail("OFFSET outside a joint");
+      const int j = open_.back();
+      if (has_offset_[j]) fail("second OFFSET in '" + bvh_.joints[j].name + "'");
+      has_offset_[j] = true;
+      for (int k = 0; k < 3; ++k) bvh_.joints[j].offset[k] = number("OFFSET");
+    } else if (scan::iequals(tok, "CHANNELS")) {
+      if (open_.empty()) fail("CHANNELS outside a joint");
+      const int j = open_.back();
+      BvhJoint& joint = bvh_.joints[j];
+      if (joint.end_site) fail("CHANNELS in an End Site");
+      if (has_channels_[j]) fail("second CHANNELS in '" + joint.name + "'");
+      has_channels_[j] = true;
+      std::string_view ntok = need("a channel count");
+      long n = 0;
+      if (scan::parse_long(ntok, n) != Num::ok || n < 0 || n > kMaxChannelsPerJoint)
+        fail("CHANNELS count must be 0 to 6, not " + scan::quote(ntok));
+      bool used[6] = {};
+      for (long k = 0; k < n; ++k) {
+        std::string_view c;
+        const bool more = ts_.peek(c);
+        const int ci = more ? channel_index(c) : -1;
+        if (ci < 0)
+          fail_at(ts_.tok_line(), "CHANNELS says " + std::to_string(n) + " but lists " + std::to_string(k) +
+                                      " channel names" + (more ? " (then " + scan::quote(c) + ")" : ""));
+        ts_.next(c);
+        if (used[ci]) fail("channel " + scan::quote(c) + " appears twice");
+        used[ci] = true;
+        joint.channels.push_back(static_cast<BvhChannel>(ci));
+      }
+      std::string_view c;
+      if (ts_.peek(c) && channel_index(c) >= 0) {
+        ts_.next(c);
+        fail("CHANNELS says " + std::to_string(n) + " but lists more channel names");
+      }
+      joint.channel_offset = bvh_.channels;
+      bvh_.channels += static_cast<int>(n);
+    } else if (tok == "}") {
+      if (open_.empty()) fail("unexpected '}' (no joint is open)");
+      const int j = open_.back();
+      if (!has_offset_[j]) fail("'" + bvh_.joints[j].name + "' has no OFFSET");
+      open_.pop_back();
+      open_line_.pop_back();
+    } else if (tok == "{") {
+      fail("unexpected '{'");
+    } else if (scan::iequals(tok, "MOTION")) {
+      if (!open_.empty())
+        fail("MOTION before the '}' of '" + bvh_.joints[open_.back()].name + "' (opened at line " +
+             std::to_string(open_line_.back()) + ")");
+      if (!have_root) fail("MOTION before any ROOT");
+      return;
+    } else {
+      fail("unexpected " + scan::quote(tok) + " in HIERARCHY");
+    }
+  }
+}
+
+void BvhParser::motion() {
+  std::string_view tok = need("'Frames:'");
+  long frames = 0;
+  std::string_view count;
+  if (scan::iequals(tok, "Frames:")) {
+    count = need("a frame count");
+  } else if (tok.size() > 7 && scan::iequals(tok.substr(0, 7), "Frames:")) {
+    count = tok.substr(7);
+  } else {
+    fail("expected 'Frames:', found " + scan::quote(tok));
+  }
+  if (scan::parse_long(count, frames) != Num::ok || frames < 0) fail("bad frame count " + scan::quote(count));
+  tok = need("'Frame Time:'");
+  std::string_view time = need("'Frame Time:'");
+  if (!scan::iequals(tok, "Frame") || !scan::iequals(time, "Time:"))
+    fail("expected 'Frame Time:', found " + scan::quote(std::string(tok) + " " + std::string(time)));
+  const double ft = number("Frame Time");
+  if (!(ft > 0)) fail("Frame Time must be positive");
+  bvh_.frame_time = ft;
+  ts_.skip_line();
+
+  const int nc = bvh_.channels;
+  const char* p = ts_.pos();
+  const char* const end = ts_.end();
+  long line = ts_.line() - 1;
+  std::vector<double> values;
+  // Reserve from the count only as far as the text could hold it.
+  const std::size_t room = static_cast<std::size_t>(end - p) / 2 + 1;
+  values.reserve(std::min<std::size_t>(static_cast<std::size_t>(frames) * nc, room));
+  long have = 0;
+  while (p < end) {
+    ++line;
+    const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+    const char* le = nl ? nl : end;
+    std::string_view ln = scan::trim(std::string_view(p, static_cast<std::size_t>(le - p)));
+    p = nl ? nl + 1 : end;
+    if (ln.empty()) continue;
+    if (have == frames) fail_at(line, "more frame lines than 'Frames: " + std::to_string(frames) + "'");
+    scan::Tokens t(ln);
+    std::string_view v;
+    int k = 0;
+    while (t.next(v)) {
+      double x = 0;
+      Num st = scan::parse_double(v, x);
+      if (st != Num::ok) fail_at(line, scan::number_message(st, v));
+      if (k < nc) values.push_back(x);
+      ++k;
+    }
+    if (k != nc)
+      fail_at(line, "frame line has " + std::to_string(k) + " values, expected " + std::to_string(nc) + " (the CHANNELS)");
+    ++have;
+  }
+  if (have < frames && nc > 0)
+    fail_at(line < 1 ? 1 : line, "file ends after " + std::to_string(have) + " of " + std::to_string(frames) + " frames");
+  if (nc == 0) have = frames;
+  bvh_.values.resize(have, nc);
+  if (nc > 0) std::memcpy(bvh_.values.data(), values.data(), values.size() * sizeof(double));
+}
+
+BvhMotion BvhParser::run() {
+  scan::check_text(text_, bvh_.source);
+  hierarchy();
+  motion();
+  return std::move(bvh_);
+}
+
+void append_number(std::string& out, double v) {
+  char buf[32];
+  auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, ptr);
+}
+
+}  // namespace
+
+int BvhMotion::rotation_dofs() const {
+  int n = 0;
+  for (std::size_t j = 1; j < joints.size(); ++j)
+    for (BvhChannel c : joints[j].channels) n += static_cast<int>(c) >= 3;
+  return n;
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> BvhMotion::positions(int frame) const {
+  if (frame < 0 || frame >= frames()) throw std::out_of_range("BVH frame index out of range");
+  const int n = num_joints();
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> out(n, 3);
+  std::vector<Eigen::Matrix3d> R(n);
+  std::vector<Eigen::Vector3d> t(n);
+  const double* row = values.data() + static_cast<Eigen::Index>(frame) * values.cols();
+  for (int j = 0; j < n; ++j) {
+    const BvhJoint& jt = joints[j];
+    Eigen::Vector3d lt = jt.offset;
+    Eigen::Matrix3d lr = Eigen::Matrix3d::Identity();
+    for (std::size_t k = 0; k < jt.channels.size(); ++k) {
+      const int col = jt.channel_offset + static_cast<int>(k);
+      const double v = col < values.cols() ? row[col] : 0.0;
+      const int c = static_cast<int>(jt.channels[k]);
+      if (c < 3) lt[c] += v;
+      else lr = lr * axis_rotation(static_cast<Axis>(c - 3), v * kDegToRad);  // listed order, left to right
+    }
+    // File order puts parents first; a bad parent index is treated as the root.
+    const int p = jt.parent >= 0 && jt.parent < j ? jt.parent : -1;
+    if (p < 0) {
+      R[j] = lr;
+      t[j] = lt;
+    } else {
+      R[j] = R[p] * lr;
+      t[j] = t[p] + R[p] * lt;
+    }
+    out.row(j) = t[j].transpose();
+  }
+  return out;
+}
+
+BvhMotion parse_bvh(std::string_view text, const std::string& name) { return BvhParser(text, name).run(); }
+
+BvhMotion read_bvh(const std::string& path) {
+  const std::string text = read_file(path);
+  return parse_bvh(text, path);
+}
+
+BvhMotion to_bvh(const Motion& motion, const Skeleton& skeleton) {
+  if (motion.dofs() != skeleton.dofs)
+    throw InputError(motion.source, 0, "motion has " + std::to_string(motion.dofs()) + " dofs, the skeleton " +
+                                           std::to_string(skeleton.dofs));
+  const int nb = skeleton.num_bones();
+  if (static_cast<int>(skeleton.order.size()) != nb) throw InputError(skeleton.source, 0, "skeleton is not finalized");
+  const bool has_root = motion.root.rows() == motion.frames() && motion.root.cols() == 6;
+  BvhMotion bvh;
+  bvh.source = motion.source;
+  bvh.frame_time = 1.0 / motion.fps;
+
+  using C = BvhChannel;
+  BvhJoint root;
+  root.name = "root";
+  root.channels = {C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation};
+  bvh.joints.push_back(root);
+  std::vector<int> joint_of(nb, -1);
+  std::vector<int> children(nb, 0);
+  for (const Bone& b : skeleton.bones)
+    if (b.parent >= 0) ++children[b.parent];
+  // skeleton.order is depth-first (parents first), which is the nesting BVH needs.
+  for (int b : skeleton.order) {
+    const Bone& bone = skeleton.bones[b];
+    BvhJoint j;
+    j.name = bone.name;
+    j.parent = bone.parent < 0 ? 0 : joint_of[bone.parent];
+    if (bone.parent >= 0) {
+      const Bone& pb = skeleton.bones[bone.parent];
+      j.offset = pb.length * pb.direction;
+    }
+    j.channels = {C::Zrotation, C::Xrotation, C::Yrotation};
+    joint_of[b] = static_cast<int>(bvh.joints.size());
+    bvh.joints.push_back(j);
+    if (children[b] == 0) {
+      BvhJoint e;
+      e.name = bone.name + "_end";
+      e.parent = joint_of[b];
+      e.end_site = true;
+      e.offset = bone.length * bone.direction;
+      bvh.joints.push_back(e);
+    }
+  }
+  int nc = 0;
+  for (BvhJoint& j : bvh.joints) {
+    j.channel_offset = nc;
+    nc += static_cast<int>(j.channels.size());
+  }
+  bvh.channels = nc;
+  bvh.values.resize(motion.frames(), nc);
+
+  // ZXY Euler angles (degrees) of R = Rz(a)·Rx(b)·Ry(c), as the channels list them.
+  auto zxy = [](const Eigen::Matrix3d& R, double* out) {
+    const Eigen::Vector3d a = R.eulerAngles(2, 0, 1);
+    for (int k = 0; k < 3; ++k) out[k] = a[k] * kRadToDeg;
+  };
+  for (int f = 0; f < motion.frames(); ++f) {
+    double* row = bvh.values.data() + static_cast<Eigen::Index>(f) * nc;
+    Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
+    for (int k = 0; k < 3; ++k) row[k] = has_root ? motion.root(f, k) : 0.0;
+    for (int c : skeleton.root.order)
+      if (c >= 3 && has_root) M = axis_rotation(static_cast<Axis>(c - 3), motion.root(f, c)) * M;
+    zxy(skeleton.root.C * M * skeleton.root.C.transpose(), row + 3);
+    for (int b = 0; b < nb; ++b) {
+      const Bone& bone = skeleton.bones[b];
+      const Eigen::Matrix3d Mb = euler_rotation(bone.dofs, motion.theta.row(f).data() + bone.dof_offset);
+      zxy(bone.C * Mb * bone.C.transpose(), row + bvh.joints[joint_of[b]].channel_offset);
+    }
+  }
+  return bvh;
+}
+
+std::string format_bvh(const BvhMotion& bvh) {
+  std::string out = "HIERARCHY\n";
+  const int n = bvh.num_joints();
+  if (n == 0 || bvh.joints[0].parent != -1) throw InputError(bvh.source, 0, "BVH has no root joint");
+  int running = 0;
+  for (const BvhJoint& jt : bvh.joints) {
+    if (jt.channel_offset != running) throw InputError(bvh.source, 0, "BVH channel offsets are not in joint order");
+    running += static_cast<int>(jt.channels.size());
+  }
+  if (running != bvh.values.cols() || running != bvh.channels)
+    throw InputError(bvh.source, 0, "BVH channel count does not match its values");
+  std::vector<int> open;  // joints whose '{' is written but not closed
+  auto indent = [&](std::size_t depth) { out.append(depth, '\t'); };
+  auto close_to = [&](int parent) {
+    while (!open.empty() && open.back() != parent) {
+      open.pop_back();
+      indent(open.size());
+      out += "}\n";
+    }
+  };
+  for (int j = 0; j < n; ++j) {
+    const BvhJoint& jt = bvh.joints[j];
+    if (j > 0) {
+      if (jt.parent < 0 || jt.parent >= j) throw InputError(bvh.source, 0, "BVH joints are not in file order");
+      close_to(jt.parent);
+      if (open.empty() || bvh.joints[jt.parent].end_site)
+        throw InputError(bvh.source, 0, "BVH joints are not in file order");
+    }
+    indent(open.size());
+    if (j == 0) out += "ROOT " + jt.name + "\n";
+    else if (jt.end_site) out += "End Site\n";
+    else out += "JOINT " + jt.name + "\n";
+    indent(open.size());
+    out += "{\n";
+    open.push_back(j);
+    indent(open.size());
+    out += "OFFSET";
+    for (int k = 0; k < 3; ++k) {
+      out += ' ';
+      append_number(out, jt.offset[k]);
+    }
+    out += '\n';
+    if (!jt.end_site) {
+      indent(open.size());
+      out += "CHANNELS " + std::to_string(jt.channels.size());
+      for (BvhChannel c : jt.channels) out += std::string(" ") + kChannelNames[static_cast<int>(c)];
+      out += '\n';
+    }
+  }
+  close_to(-1);
+  out += "MOTION\nFrames: " + std::to_string(bvh.frames()) + "\nFrame Time: ";
+  append_number(out, bvh.frame_time);
+  out += '\n';
+  for (int f = 0; f < bvh.frames(); ++f) {
+    for (Eigen::Index c = 0; c < bvh.values.cols(); ++c) {
+      if (c > 0) out += ' ';
+      append_number(out, bvh.values(f, c));
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void write_bvh(const std::string& path, const BvhMotion& bvh) {
+  std::string text = format_bvh(bvh);
+  if (path.size() >= 3 && path.compare(path.size() - 3, 3, ".gz") == 0) text = gz::deflate(text);
+  write_file_atomic(path, text);
+}
+
+}  // namespace posegeo

@@ -1,0 +1,76 @@
+#include "gzip.hpp"
+
+#include <zlib.h>
+
+#include <stdexcept>
+
+#include "posegeo/error.hpp"
+
+namespace posegeo::gz {
+
+std::string inflate(std::string_view data, const std::string& name, std::size_t max_bytes) {
+  std::string out;
+  out.resize(data.size() < (1u << 16) ? (1u << 18) : data.size() * 4);
+  std::size_t have = 0;
+  z_stream zs{};
+  if (inflateInit2(&zs, 15 + 16) != Z_OK) throw InputError(name, 0, "cannot start gzip decompression");
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  std::size_t in_left = data.size();
+  auto fail = [&](const std::string& msg) {
+    inflateEnd(&zs);
+    throw InputError(name, 0, msg);
+  };
+  for (;;) {
+    if (have == out.size()) {
+      if (out.size() >= max_bytes) fail("gzip data inflates to more than " + std::to_string(max_bytes >> 20) + " MiB");
+      out.resize(std::min(out.size() * 2, max_bytes));
+    }
+    // zlib counts in uInt: feed and drain at most 1 GiB at a time.
+    const std::size_t chunk = 1u << 30;
+    zs.avail_in = static_cast<uInt>(std::min(in_left, chunk));
+    zs.next_out = reinterpret_cast<Bytef*>(out.data() + have);
+    zs.avail_out = static_cast<uInt>(std::min(out.size() - have, chunk));
+    const uInt in_before = zs.avail_in, out_before = zs.avail_out;
+    int rc = ::inflate(&zs, Z_NO_FLUSH);
+    in_left -= in_before - zs.avail_in;
+    have += out_before - zs.avail_out;
+    if (rc == Z_STREAM_END) {
+      // Concatenated members (gzip allows them); trailing zero padding is ignored.
+      std::size_t pos = data.size() - in_left;
+      std::string_view tail = data.substr(pos);
+      if (is_gzip(tail)) {
+        if (inflateReset(&zs) != Z_OK) fail("corrupt gzip data");
+        continue;
+      }
+      if (tail.find_first_not_of('\0') != std::string_view::npos) fail("trailing garbage after gzip data");
+      break;
+    }
+    // With room left for output, no progress means the input ended early.
+    if (rc == Z_BUF_ERROR) fail("truncated gzip data");
+    if (rc != Z_OK) fail(std::string("corrupt gzip data") + (zs.msg ? std::string(": ") + zs.msg : ""));
+  }
+  inflateEnd(&zs);
+  out.resize(have);
+  return out;
+}
+
+std::string deflate(std::string_view data) {
+  if (data.size() > (1ull << 31)) throw std::runtime_error("data too large to gzip in one piece");
+  z_stream zs{};
+  if (deflateInit2(&zs, 9, Z_DEFLATED, 15 + 16, 9, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw std::runtime_error("cannot start gzip compression");
+  std::string out;
+  out.resize(deflateBound(&zs, static_cast<uLong>(data.size())) + 64);
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  zs.avail_in = static_cast<uInt>(data.size());
+  zs.next_out = reinterpret_cast<Bytef*>(out.data());
+  zs.avail_out = static_cast<uInt>(out.size());
+  int rc = ::deflate(&zs, Z_FINISH);
+  std::size_t n = zs.total_out;
+  deflateEnd(&zs);
+  if (rc != Z_STREAM_END) throw std::runtime_error("gzip compression failed");
+  out.resize(n);
+  return out;
+}
+
+}  // namespace posegeo::gz

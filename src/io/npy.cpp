@@ -1,0 +1,123 @@
+#include "posegeo/io/npy.hpp"
+
+#include <bit>
+#include <charconv>
+#include <cstdint>
+#include <cstring>
+
+#include "posegeo/error.hpp"
+#include "posegeo/io/text_file.hpp"
+
+namespace posegeo {
+namespace {
+
+using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// The value of `'key':` in a numpy header dict, up to the next ',' at depth 0.
+std::string_view dict_value(std::string_view dict, std::string_view key) {
+  for (const char q : {'\'', '"'}) {
+    const std::string k = std::string(1, q) + std::string(key) + std::string(1, q);
+    std::size_t at = dict.find(k);
+    if (at == std::string_view::npos) continue;
+    std::size_t p = dict.find(':', at + k.size());
+    if (p == std::string_view::npos) return {};
+    ++p;
+    while (p < dict.size() && dict[p] == ' ') ++p;
+    int depth = 0;
+    std::size_t e = p;
+    for (; e < dict.size(); ++e) {
+      char c = dict[e];
+      if (c == '(' || c == '[') ++depth;
+      else if (c == ')' || c == ']') --depth;
+      else if ((c == ',' || c == '}') && depth == 0) break;
+    }
+    return dict.substr(p, e - p);
+  }
+  return {};
+}
+
+}  // namespace
+
+void write_npy(const std::string& path, const Eigen::Ref<const Matrix>& m) {
+  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(m.rows()) + ", " +
+                       std::to_string(m.cols()) + "), }";
+  // Magic (6) + version (2) + length (2) + header + '\n' is a multiple of 64.
+  const std::size_t total = (10 + header.size() + 1 + 63) / 64 * 64;
+  header.append(total - 10 - header.size() - 1, ' ');
+  header += '\n';
+  std::string out;
+  const std::size_t bytes = static_cast<std::size_t>(m.size()) * sizeof(double);
+  out.reserve(total + bytes);
+  out.append("\x93NUMPY\x01\x00", 8);
+  const auto len = static_cast<std::uint16_t>(header.size());
+  out += static_cast<char>(len & 0xff);
+  out += static_cast<char>(len >> 8);
+  out += header;
+  // Little-endian host (x86-64, aarch64): the doubles go out as they are.
+  static_assert(std::endian::native == std::endian::little, "write_npy assumes a little-endian host");
+  const std::size_t at = out.size();
+  out.resize(at + bytes);
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    if (m.cols() > 0)
+      std::memcpy(out.data() + at + static_cast<std::size_t>(r * m.cols()) * sizeof(double), &m(r, 0),
+                  static_cast<std::size_t>(m.cols()) * sizeof(double));
+  write_file_atomic(path, out);
+}
+
+Matrix read_npy(const std::string& path) {
+  const std::string data = read_file(path);
+  auto fail = [&](const std::string& msg) -> Matrix { throw InputError(path, 0, msg); };
+  if (data.size() < 10 || std::memcmp(data.data(), "\x93NUMPY", 6) != 0) return fail("not a .npy file");
+  const int major = static_cast<unsigned char>(data[6]);
+  std::size_t hlen = 0, hstart = 0;
+  if (major == 1) {
+    hlen = static_cast<unsigned char>(data[8]) | (static_cast<std::size_t>(static_cast<unsigned char>(data[9])) << 8);
+    hstart = 10;
+  } else if (major == 2 || major == 3) {
+    if (data.size() < 12) return fail("truncated .npy header");
+    for (int i = 0; i < 4; ++i) hlen |= static_cast<std::size_t>(static_cast<unsigned char>(data[8 + i])) << (8 * i);
+    hstart = 12;
+  } else {
+    return fail("unsupported .npy version " + std::to_string(major));
+  }
+  if (hlen > data.size() - hstart) return fail("truncated .npy header");
+  const std::string_view dict(data.data() + hstart, hlen);
+  const std::string_view descr = dict_value(dict, "descr");
+  if (descr != "'<f8'" && descr != "\"<f8\"") return fail("only float64 ('<f8') .npy files are read, not " + std::string(descr));
+  const std::string_view fortran = dict_value(dict, "fortran_order");
+  if (fortran != "False" && fortran != "True") return fail("bad fortran_order in .npy header");
+  std::string_view shape = dict_value(dict, "shape");
+  if (shape.size() < 2 || shape.front() != '(' || shape.back() != ')') return fail("bad shape in .npy header");
+  shape = shape.substr(1, shape.size() - 2);
+  std::vector<long> dims;
+  std::size_t p = 0;
+  while (p < shape.size()) {
+    while (p < shape.size() && (shape[p] == ' ' || shape[p] == ',')) ++p;
+    if (p == shape.size()) break;
+    long v = -1;
+    auto [ptr, ec] = std::from_chars(shape.data() + p, shape.data() + shape.size(), v);
+    if (ec != std::errc() || v < 0) return fail("bad shape in .npy header");
+    dims.push_back(v);
+    p = static_cast<std::size_t>(ptr - shape.data());
+  }
+  if (dims.size() > 2) return fail("only 1-D and 2-D .npy arrays are read");
+  const long rows = dims.empty() ? 1 : dims[0];
+  const long cols = dims.size() == 2 ? dims[1] : 1;
+  const std::size_t body = data.size() - hstart - hlen;
+  if (cols != 0 && static_cast<unsigned long>(rows) > body / 8 / static_cast<unsigned long>(cols))
+    return fail("truncated .npy data");
+  if (static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols) * 8 != body)
+    return fail(".npy data size does not match its shape");
+  Matrix m(rows, cols);
+  const char* src = data.data() + hstart + hlen;
+  if (fortran == "False") {
+    if (m.size() > 0) std::memcpy(m.data(), src, body);
+  } else {
+    Eigen::MatrixXd cm(rows, cols);  // copied, as the bytes need not be aligned
+    if (cm.size() > 0) std::memcpy(cm.data(), src, body);
+    m = cm;
+  }
+  return m;
+}
+
+}  // namespace posegeo

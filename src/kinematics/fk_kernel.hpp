@@ -1,0 +1,202 @@
+#pragma once
+// The forward-kinematics pass shared by every kinematics function (private).
+//
+// It runs W poses side by side: every quantity is W consecutive doubles (one per
+// pose, "lanes") and every step is a loop over the lanes, which the compiler turns
+// into SIMD for W > 1. W = 1 is the single-pose case; since both run the same
+// operations in the same order, batch and single-pose results are bit-identical.
+//
+// With Q_b = R_b·C_b (the bone's own axes in world; conventions.md's
+// R_b = R_parent·C_b·M_b·C_b⁻¹), the recursion needs no C_b⁻¹ at run time:
+//   Q_b = Q_parent·K_b·M_b,   K_b = C_parent⁻¹·C_b (constant, Skeleton::finalize),
+//   p_b = p_parent + Q_b·(l_b·C_b⁻¹·d_b),
+// and M_b = R_n·…·R_1 (first-listed dof applied first) is applied as elementary
+// rotations, each touching two columns. Special cases that save the 3×3 product:
+// a parent whose R is the identity in every pose-only pose (Q_b starts as C_b),
+// K_b = I, and leaves, whose end point only needs M_b applied to one vector.
+#include <cstddef>
+#include <vector>
+
+#include "posegeo/skeleton.hpp"
+#include "sincos.hpp"
+
+namespace posegeo::detail {
+
+// Per-thread scratch memory, grown on demand and then reused (no allocation per call).
+struct Scratch {
+  std::vector<double> buf;
+  double* get(std::size_t n) {
+    if (buf.size() < n) buf.resize(n);
+    return buf.data();
+  }
+};
+
+// Q ← Q·R_a(θ): with (i, j) the two axes after a, column i becomes c·q_i + s·q_j
+// and column j becomes c·q_j − s·q_i.
+template <int W, int I, int J>
+[[gnu::always_inline]] inline void rotate_columns(double* __restrict Q, const double* __restrict s,
+                                                  const double* __restrict c) {
+  for (int r = 0; r < 3; ++r) {
+    double* qi = Q + (3 * I + r) * W;
+    double* qj = Q + (3 * J + r) * W;
+    for (int l = 0; l < W; ++l) {
+      const double a = qi[l], b = qj[l];
+      qi[l] = madd(c[l], a, s[l] * b);
+      qj[l] = madd(c[l], b, -(s[l] * a));
+    }
+  }
+}
+
+template <int W>
+[[gnu::always_inline]] inline void rotate_columns(double* Q, Axis axis, const double* s, const double* c) {
+  switch (axis) {
+    case Axis::X: rotate_columns<W, 1, 2>(Q, s, c); break;
+    case Axis::Y: rotate_columns<W, 2, 0>(Q, s, c); break;
+    case Axis::Z: rotate_columns<W, 0, 1>(Q, s, c); break;
+  }
+}
+
+// v ← R_a(θ)·v: v_i' = c·v_i − s·v_j, v_j' = s·v_i + c·v_j.
+template <int W, int I, int J>
+[[gnu::always_inline]] inline void rotate_vector(double* __restrict v, const double* __restrict s,
+                                                 const double* __restrict c) {
+  double* vi = v + I * W;
+  double* vj = v + J * W;
+  for (int l = 0; l < W; ++l) {
+    const double a = vi[l], b = vj[l];
+    vi[l] = madd(c[l], a, -(s[l] * b));
+    vj[l] = madd(s[l], a, c[l] * b);
+  }
+}
+
+template <int W>
+[[gnu::always_inline]] inline void rotate_vector(double* v, Axis axis, const double* s, const double* c) {
+  switch (axis) {
+    case Axis::X: rotate_vector<W, 1, 2>(v, s, c); break;
+    case Axis::Y: rotate_vector<W, 2, 0>(v, s, c); break;
+    case Axis::Z: rotate_vector<W, 0, 1>(v, s, c); break;
+  }
+}
+
+// out = A·K (A: lanes, K: constant, column-major).
+template <int W>
+[[gnu::always_inline]] inline void mul_const(const double* __restrict A, const Eigen::Matrix3d& K,
+                                             double* __restrict out) {
+  for (int col = 0; col < 3; ++col)
+    for (int r = 0; r < 3; ++r) {
+      const double k0 = K(0, col), k1 = K(1, col), k2 = K(2, col);
+      const double* a0 = A + r * W;
+      const double* a1 = A + (3 + r) * W;
+      const double* a2 = A + (6 + r) * W;
+      double* o = out + (3 * col + r) * W;
+      for (int l = 0; l < W; ++l) o[l] = madd(a2[l], k2, madd(a1[l], k1, a0[l] * k0));
+    }
+}
+
+// out = base + A·v (A, v, base: lanes).
+template <int W>
+[[gnu::always_inline]] inline void add_mul(const double* __restrict base, const double* __restrict A,
+                                           const double* __restrict v, double* __restrict out) {
+  for (int r = 0; r < 3; ++r) {
+    const double* a0 = A + r * W;
+    const double* a1 = A + (3 + r) * W;
+    const double* a2 = A + (6 + r) * W;
+    const double* b = base + r * W;
+    double* o = out + r * W;
+    for (int l = 0; l < W; ++l) o[l] = madd(a2[l], v[2 * W + l], madd(a1[l], v[W + l], madd(a0[l], v[l], b[l])));
+  }
+}
+
+// out = base + A·v with a constant v.
+template <int W>
+[[gnu::always_inline]] inline void add_mul_const(const double* __restrict base, const double* __restrict A,
+                                                 const Eigen::Vector3d& v, double* __restrict out) {
+  for (int r = 0; r < 3; ++r) {
+    const double* a0 = A + r * W;
+    const double* a1 = A + (3 + r) * W;
+    const double* a2 = A + (6 + r) * W;
+    const double* b = base + r * W;
+    double* o = out + r * W;
+    for (int l = 0; l < W; ++l) o[l] = madd(a2[l], v[2], madd(a1[l], v[1], madd(a0[l], v[0], b[l])));
+  }
+}
+
+// Sizes (in doubles) of the arrays fk_pass uses, per lane.
+inline std::size_t frames_size(const Skeleton& s) { return 9 * static_cast<std::size_t>(s.num_bones()); }
+inline std::size_t positions_size(const Skeleton& s) { return 3 * static_cast<std::size_t>(s.joints()); }
+inline std::size_t axes_size(const Skeleton& s) { return 3 * static_cast<std::size_t>(s.dofs); }
+
+// One FK pass over W poses.
+//   sn, cs:  sin and cos of θ, [dof][lane]
+//   frames:  Q_b, [bone][3×3 column-major][lane]; written for every bone that has
+//            children, and for all bones when kAllFrames or kAxes
+//   pos:     joint positions, [joint][xyz][lane] (joint 0, the root, is 0)
+//   axes:    when kAxes, the world axis of every dof, [dof][xyz][lane]
+// Leaf end points always come from the vector form, so F agrees bit-for-bit
+// between the variants.
+template <int W, bool kAxes, bool kAllFrames>
+void fk_pass(const Skeleton& s, const double* __restrict sn, const double* __restrict cs,
+             double* __restrict frames, double* __restrict pos, double* __restrict axes) {
+  for (int l = 0; l < 3 * W; ++l) pos[l] = 0;
+  const int n = s.num_bones();
+  for (int i = 0; i < n; ++i) {
+    const int b = s.order[i];
+    const Bone& B = s.bones[b];
+    const int nd = static_cast<int>(B.dofs.size());
+    const double* P0 = pos + 3 * W * (B.parent + 1);
+    double* P = pos + 3 * W * (b + 1);
+    const double* Qp = B.parent < 0 ? nullptr : frames + 9 * W * B.parent;
+    double* Q = frames + 9 * W * b;
+    const bool leaf = s.subtree_end[i] == i + 1;
+    const double* sb = sn + B.dof_offset * W;
+    const double* cb = cs + B.dof_offset * W;
+
+    if (!leaf || kAxes || kAllFrames) {
+      // Q = Q_parent·K·R_n·…·R_1, right-multiplied from the last dof to the first.
+      if (B.fixed_parent) {
+        for (int e = 0; e < 9; ++e)
+          for (int l = 0; l < W; ++l) Q[e * W + l] = B.C.data()[e];
+      } else if (B.K_identity) {
+        for (int e = 0; e < 9 * W; ++e) Q[e] = Qp[e];
+      } else {
+        mul_const<W>(Qp, B.K, Q);
+      }
+      for (int k = nd - 1; k >= 0; --k) {
+        rotate_columns<W>(Q, B.dofs[k], sb + k * W, cb + k * W);
+        if constexpr (kAxes) {
+          // R_k turns about its own axis, so that column of Q_parent·K·R_n·…·R_k
+          // is the world axis of dof k.
+          const double* col = Q + 3 * W * static_cast<int>(B.dofs[k]);
+          double* w = axes + 3 * W * (B.dof_offset + k);
+          for (int e = 0; e < 3 * W; ++e) w[e] = col[e];
+        }
+      }
+    }
+    const Eigen::Vector3d offset = B.length * B.local_direction;
+    if (!leaf) {
+      add_mul_const<W>(P0, Q, offset, P);
+      continue;
+    }
+    // Leaf: p = p_parent + Q_parent·K·(R_n·…·R_1·offset).
+    alignas(64) double v[3 * W];
+    for (int r = 0; r < 3; ++r)
+      for (int l = 0; l < W; ++l) v[r * W + l] = offset[r];
+    for (int k = 0; k < nd; ++k) rotate_vector<W>(v, B.dofs[k], sb + k * W, cb + k * W);
+    if (B.fixed_parent) {
+      for (int r = 0; r < 3; ++r)
+        for (int l = 0; l < W; ++l)
+          P[r * W + l] = madd(B.C(r, 2), v[2 * W + l], madd(B.C(r, 1), v[W + l], madd(B.C(r, 0), v[l], P0[r * W + l])));
+      continue;
+    }
+    if (!B.K_identity) {
+      alignas(64) double u[3 * W];
+      for (int r = 0; r < 3; ++r)
+        for (int l = 0; l < W; ++l)
+          u[r * W + l] = madd(B.K(r, 2), v[2 * W + l], madd(B.K(r, 1), v[W + l], B.K(r, 0) * v[l]));
+      for (int e = 0; e < 3 * W; ++e) v[e] = u[e];
+    }
+    add_mul<W>(P0, Qp, v, P);
+  }
+}
+
+}  // namespace posegeo::detail

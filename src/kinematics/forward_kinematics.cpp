@@ -1,0 +1,106 @@
+// Forward kinematics F(θ): single pose, global, bone directions, batches.
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "fk_kernel.hpp"
+#include "posegeo/kinematics.hpp"
+
+namespace posegeo {
+namespace {
+
+using detail::Scratch;
+
+// Lanes of the batch pass: one AVX-512 register per quantity.
+constexpr int kBatchLanes = 8;
+
+thread_local Scratch scratch;
+
+void check_theta(const Skeleton& s, Eigen::Index n, const char* what) {
+  if (n != s.dofs)
+    throw std::invalid_argument(std::string(what) + ": θ has " + std::to_string(n) + " entries, the skeleton " +
+                                std::to_string(s.dofs) + " dofs");
+}
+
+}  // namespace
+
+void forward_kinematics(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta,
+                        Eigen::Ref<Eigen::VectorXd> F) {
+  check_theta(s, theta.size(), "forward_kinematics");
+  if (F.size() != 3 * s.joints()) throw std::invalid_argument("forward_kinematics: F has the wrong size");
+  const std::size_t nd = s.dofs;
+  double* sn = scratch.get(2 * nd + detail::frames_size(s));
+  double* cs = sn + nd;
+  double* frames = cs + nd;
+  detail::sincos_array(theta.data(), sn, cs, s.dofs);
+  // [joint][xyz][1 lane] is exactly F's layout.
+  detail::fk_pass<1, false, false>(s, sn, cs, frames, F.data(), nullptr);
+}
+
+Eigen::VectorXd forward_kinematics(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta) {
+  Eigen::VectorXd F(3 * s.joints());
+  forward_kinematics(s, theta, F);
+  return F;
+}
+
+Eigen::VectorXd forward_kinematics_global(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta,
+                                          const Vector6d& root) {
+  Eigen::VectorXd F = forward_kinematics(s, theta);
+  // Every world rotation has R_root on its left, every position p_root added:
+  // the global pose is the pose-only one moved rigidly.
+  Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
+  for (int channel : s.root.order)
+    if (channel >= 3 && channel < 6) M = axis_rotation(static_cast<Axis>(channel - 3), root[channel]) * M;
+  const Eigen::Matrix3d R = s.root.C * M * s.root.C.transpose();
+  const Eigen::Vector3d p = root.head<3>();
+  for (int j = 0; j < s.joints(); ++j) F.segment<3>(3 * j) = p + R * F.segment<3>(3 * j);
+  return F;
+}
+
+void bone_directions(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta,
+                     Eigen::Ref<Eigen::Matrix3Xd> u) {
+  check_theta(s, theta.size(), "bone_directions");
+  if (u.cols() != s.num_bones()) throw std::invalid_argument("bone_directions: u has the wrong size");
+  const std::size_t nd = s.dofs;
+  double* sn = scratch.get(2 * nd + detail::frames_size(s) + detail::positions_size(s));
+  double* cs = sn + nd;
+  double* frames = cs + nd;
+  double* pos = frames + detail::frames_size(s);
+  detail::sincos_array(theta.data(), sn, cs, s.dofs);
+  detail::fk_pass<1, false, true>(s, sn, cs, frames, pos, nullptr);
+  // u_b = R_b·d_b = Q_b·C_b⁻¹·d_b.
+  for (int b = 0; b < s.num_bones(); ++b)
+    u.col(b) = Eigen::Map<const Eigen::Matrix3d>(frames + 9 * b) * s.bones[b].local_direction;
+}
+
+void forward_kinematics_batch(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas,
+                              Eigen::Ref<RowMatrixXd> out) {
+  constexpr int W = kBatchLanes;
+  check_theta(s, thetas.cols(), "forward_kinematics_batch");
+  const int m = 3 * s.joints();
+  if (out.rows() != thetas.rows() || out.cols() != m)
+    throw std::invalid_argument("forward_kinematics_batch: out must be poses × 3·joints");
+  const std::size_t nd = s.dofs;
+  double* th = scratch.get(W * (3 * nd + detail::frames_size(s) + detail::positions_size(s)));
+  double* sn = th + W * nd;
+  double* cs = sn + W * nd;
+  double* frames = cs + W * nd;
+  double* pos = frames + W * detail::frames_size(s);
+  const Eigen::Index poses = thetas.rows();
+  for (Eigen::Index p0 = 0; p0 < poses; p0 += W) {
+    const int lanes = static_cast<int>(std::min<Eigen::Index>(W, poses - p0));
+    // Transpose to [dof][lane]; a short last block repeats its last pose.
+    for (int l = 0; l < W; ++l) {
+      const double* row = thetas.data() + (p0 + std::min(l, lanes - 1)) * thetas.outerStride();
+      for (std::size_t k = 0; k < nd; ++k) th[k * W + l] = row[k];
+    }
+    detail::sincos_array(th, sn, cs, static_cast<int>(W * nd));
+    detail::fk_pass<W, false, false>(s, sn, cs, frames, pos, nullptr);
+    for (int l = 0; l < lanes; ++l) {
+      double* row = out.data() + (p0 + l) * out.outerStride();
+      for (int e = 0; e < m; ++e) row[e] = pos[e * W + l];
+    }
+  }
+}
+
+}  // namespace posegeo

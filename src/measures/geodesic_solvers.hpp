@@ -1,0 +1,36 @@
+#pragma once
+// Private to src/measures: the two minimisers of the discrete energy
+// E(θ₁…θ_{N−1}) = Σₙ ‖F(θₙ₋₁) − F(θₙ)‖² (θ₀, θ_N fixed). geodesic.cpp checks the
+// arguments, builds the straight line, calls one of them and guards the result.
+#include <Eigen/Core>
+#include <string>
+
+#include "posegeo/geodesic.hpp"
+#include "posegeo/motion.hpp"
+#include "posegeo/skeleton.hpp"
+
+namespace posegeo::detail {
+
+struct GeodesicProblem {
+  const Skeleton& skeleton;
+  RowMatrixXd& curve;            // (N + 1) × dofs: the start on entry, the result on return
+  const Eigen::VectorXd& F0;     // F(θ₀), F(θ_N): the fixed ends
+  const Eigen::VectorXd& FN;
+  const Eigen::VectorXd* lower;  // per-dof box of the interior points; nullptr = none
+  const Eigen::VectorXd* upper;
+  const GeodesicOptions& options;
+};
+
+struct GeodesicReport {
+  int iterations = 0;        // steps tried
+  int successful_steps = 0;  // steps accepted
+  bool converged = false;
+  std::string status;        // "converged", "max_iterations", "failed"
+  std::string message;
+};
+
+// Both need N ≥ 2 (at least one interior pose) and a start inside the box.
+GeodesicReport solve_geodesic_ceres(const GeodesicProblem& problem);
+GeodesicReport solve_geodesic_block_tridiagonal(const GeodesicProblem& problem);
+
+}  // namespace posegeo::detail

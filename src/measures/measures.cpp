@@ -1,0 +1,125 @@
+// angle, position, spheres, geodesic-approx and the by-name dispatcher
+// (conventions.md, "Measures").
+#include "posegeo/measures.hpp"
+
+#include <cmath>
+
+#include "measure_checks.hpp"
+#include "posegeo/geodesic.hpp"
+#include "posegeo/kinematics.hpp"
+
+namespace posegeo {
+namespace {
+
+// Per-thread buffers: the single-pair measures run inside caller loops, so they
+// do not allocate once a thread has seen the skeleton's size.
+struct Scratch {
+  Eigen::VectorXd fa, fb, theta;
+  Eigen::Matrix3Xd ua, ub;
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
+}  // namespace
+
+double angle_distance(PoseRef_ a, PoseRef_ b) {
+  if (a.size() != b.size())
+    throw UsageError("poses have " + std::to_string(a.size()) + " and " + std::to_string(b.size()) + " angles");
+  return (a - b).norm();
+}
+
+double position_distance(const Skeleton& s, PoseRef_ a, PoseRef_ b) {
+  detail::check_pose(s, a, "pose a");
+  detail::check_pose(s, b, "pose b");
+  Scratch& w = scratch();
+  w.fa.resize(3 * s.joints());
+  w.fb.resize(3 * s.joints());
+  forward_kinematics(s, a, w.fa);
+  forward_kinematics(s, b, w.fb);
+  return (w.fa - w.fb).norm();
+}
+
+double spheres_distance(const Skeleton& s, PoseRef_ a, PoseRef_ b) {
+  detail::check_pose(s, a, "pose a");
+  detail::check_pose(s, b, "pose b");
+  Scratch& w = scratch();
+  w.ua.resize(3, s.num_bones());
+  w.ub.resize(3, s.num_bones());
+  bone_directions(s, a, w.ua);
+  bone_directions(s, b, w.ub);
+  double sum = 0;
+  for (int k = 0; k < s.num_bones(); ++k) {
+    const double l = s.bones[k].length;
+    if (!(l > 0)) continue;  // a zero-length bone has no sphere
+    const Eigen::Vector3d u = w.ua.col(k), v = w.ub.col(k);
+    // atan2 of |u×v| and u·v: accurate at 0 and π, and blind to |d_b| ≠ 1.
+    const double angle = std::atan2(u.cross(v).norm(), u.dot(v));
+    sum += (l * angle) * (l * angle);
+  }
+  return std::sqrt(sum);
+}
+
+double geodesic_approx_distance(const Skeleton& s, PoseRef_ a, PoseRef_ b, PoseRef_ Fa, PoseRef_ Fb,
+                                int segments) {
+  detail::check_segments(segments);
+  detail::check_pose(s, a, "pose a");
+  detail::check_pose(s, b, "pose b");
+  const int m = 3 * s.joints();
+  if (Fa.size() != m || Fb.size() != m)
+    throw UsageError("F has " + std::to_string(Fa.size()) + " and " + std::to_string(Fb.size()) +
+                     " numbers, the skeleton " + std::to_string(m));
+  Scratch& w = scratch();
+  w.fa.resize(m);
+  w.fb.resize(m);
+  w.theta.resize(s.dofs);
+  // w.fa holds F(θₙ₋₁), w.fb F(θₙ); the ends come from the caller.
+  double length = 0;
+  w.fa = Fa;
+  for (int n = 1; n <= segments; ++n) {
+    if (n == segments) {
+      w.fb = Fb;
+    } else {
+      detail::line_point(a, b, n, segments, w.theta);
+      forward_kinematics(s, w.theta, w.fb);
+    }
+    length += (w.fa - w.fb).norm();
+    w.fa.swap(w.fb);
+  }
+  return length;
+}
+
+double geodesic_approx_distance(const Skeleton& s, PoseRef_ a, PoseRef_ b, int segments) {
+  detail::check_segments(segments);
+  detail::check_pose(s, a, "pose a");
+  detail::check_pose(s, b, "pose b");
+  // Own buffers for the ends: the overload above uses the scratch ones.
+  thread_local Eigen::VectorXd Fa, Fb;
+  Fa.resize(3 * s.joints());
+  Fb.resize(3 * s.joints());
+  forward_kinematics(s, a, Fa);
+  forward_kinematics(s, b, Fb);
+  return geodesic_approx_distance(s, a, b, Fa, Fb, segments);
+}
+
+double distance(const Skeleton& s, Metric m, PoseRef_ a, PoseRef_ b, const MeasureOptions& options) {
+  switch (m) {
+    case Metric::Angle:
+      detail::check_pose(s, a, "pose a");
+      detail::check_pose(s, b, "pose b");
+      return angle_distance(a, b);
+    case Metric::Position: return position_distance(s, a, b);
+    case Metric::Spheres: return spheres_distance(s, a, b);
+    case Metric::GeodesicApprox: return geodesic_approx_distance(s, a, b, options.segments);
+    case Metric::Geodesic: {
+      GeodesicOptions g;
+      g.segments = options.segments;
+      g.limits = options.limits;
+      return geodesic(s, a, b, g).summary.length;
+    }
+  }
+  throw UsageError("unknown metric");
+}
+
+}  // namespace posegeo

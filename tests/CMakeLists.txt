@@ -1,0 +1,31 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One gtest executable per library layer, so a layer's tests build and run on
+# their own (tests/<layer>/*_test.cpp mirror src/<layer>/*.cpp).
+function(posegeo_test_suite layer lib)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${layer}_tests ${sources})
+  target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+  target_link_libraries(${layer}_tests PRIVATE ${lib} GTest::gtest GTest::gtest_main posegeo_flags)
+  target_compile_definitions(${layer}_tests PRIVATE
+    POSEGEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    POSEGEO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    POSEGEO_CLI="$<TARGET_FILE:posegeo_cli>"
+    POSEGEO_PYTHON3="/usr/bin/python3")
+  gtest_discover_tests(${layer}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+posegeo_test_suite(io posegeo_core)
+posegeo_test_suite(kinematics posegeo_kinematics)
+posegeo_test_suite(measures posegeo_measures)
+posegeo_test_suite(learn posegeo_learn)
+posegeo_test_suite(experiments posegeo)
+posegeo_test_suite(cli posegeo)
+if(TARGET cli_tests)
+  add_dependencies(cli_tests posegeo_cli)
+endif()
