@@ -32,6 +32,9 @@ struct GeodesicOptions {
   double parameter_tolerance = 1e-12;
   GeodesicSolver solver = GeodesicSolver::BlockTridiagonal;
   CeresLinearSolver ceres_linear_solver = CeresLinearSolver::Auto;  // solver == Ceres only
+  // BlockTridiagonal only: Newton steps on JᵀJ plus the curvature term Σ r·∇²F
+  // (quadratic convergence); false = Gauss–Newton, the steps Ceres takes.
+  bool exact_hessian = true;
   // Checks the options; on failure writes the reason to *error (if given) and returns false.
   bool IsValid(std::string* error) const;
 };

@@ -27,4 +27,13 @@ Eigen::MatrixXd pairwise_distances(const Skeleton& s, const Eigen::Ref<const Row
 Eigen::MatrixXd cross_distances(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& a,
                                 const Eigen::Ref<const RowMatrixXd>& b, const PairwiseOptions& options = {});
 
+// The same, written into a caller's matrix (n × n, na × nb; e.g. one reused
+// across calls: a fresh n × n matrix costs page faults that can exceed the
+// computation). Every entry of `out` is written.
+void pairwise_distances_into(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas,
+                             Eigen::Ref<Eigen::MatrixXd> out, const PairwiseOptions& options = {});
+void cross_distances_into(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& a,
+                          const Eigen::Ref<const RowMatrixXd>& b, Eigen::Ref<Eigen::MatrixXd> out,
+                          const PairwiseOptions& options = {});
+
 }  // namespace posegeo

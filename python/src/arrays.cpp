@@ -47,7 +47,6 @@ ConstRowMap as_matrix(const CArray& a, const char* what, Eigen::Index cols, bool
 ConstRowMap as_square(const CArray& a, const char* what) {
   if (a.ndim() != 2 || a.shape(0) != a.shape(1))
     value_error(std::string(what) + ": expected a square array of shape (n, n), got shape " + shape_text(a));
-  check_finite(a.data(), a.size(), what);
   return ConstRowMap(a.data(), a.shape(0), a.shape(1));
 }
 
@@ -59,7 +58,7 @@ ConstRowMap as_poses(const CArray& a, const Skeleton& s, const char* what) {
   return as_matrix(a, what, s.dofs);
 }
 
-py::array to_numpy(Eigen::MatrixXd&& m) {
+py::array owned_array(Eigen::MatrixXd&& m) {
   const py::ssize_t r = m.rows(), c = m.cols(), d = sizeof(double);
   auto* owned = new Eigen::MatrixXd(std::move(m));
   py::capsule owner(owned, [](void* p) { delete static_cast<Eigen::MatrixXd*>(p); });
@@ -75,26 +74,26 @@ py::array symmetric_to_numpy(Eigen::MatrixXd&& m) {
         symmetric = false;
         break;
       }
-  if (!symmetric) return to_numpy(std::move(m));
+  if (!symmetric) return owned_array(std::move(m));
   const py::ssize_t d = sizeof(double);
   auto* owned = new Eigen::MatrixXd(std::move(m));
   py::capsule owner(owned, [](void* p) { delete static_cast<Eigen::MatrixXd*>(p); });
   return py::array_t<double>({py::ssize_t(n), py::ssize_t(n)}, {d * n, d}, owned->data(), owner);
 }
 
-py::array to_numpy_c(const Eigen::Ref<const Eigen::MatrixXd>& m) {
+py::array copy_array(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   py::array_t<double> out({py::ssize_t(m.rows()), py::ssize_t(m.cols())});
   Eigen::Map<RowMatrixXd>(out.mutable_data(), m.rows(), m.cols()) = m;
   return out;
 }
 
-py::array to_numpy(const Eigen::Ref<const Eigen::VectorXd>& v) {
+py::array copy_vector(const Eigen::Ref<const Eigen::VectorXd>& v) {
   py::array_t<double> out(py::ssize_t(v.size()));
   Eigen::Map<Eigen::VectorXd>(out.mutable_data(), v.size()) = v;
   return out;
 }
 
-py::array to_numpy(const RowMatrixXd& m) {
+py::array copy_rows(const RowMatrixXd& m) {
   py::array_t<double> out({py::ssize_t(m.rows()), py::ssize_t(m.cols())});
   Eigen::Map<RowMatrixXd>(out.mutable_data(), m.rows(), m.cols()) = m;
   return out;
@@ -106,7 +105,7 @@ py::array view(RowMatrixXd& m, py::handle owner) {
                              owner);
 }
 
-py::array to_numpy(const std::vector<int>& v) {
+py::array int_array(const std::vector<int>& v) {
   py::array_t<std::int64_t> out(py::ssize_t(v.size()));
   auto* p = out.mutable_data();
   for (std::size_t i = 0; i < v.size(); ++i) p[i] = v[i];

@@ -38,18 +38,18 @@ ConstVecMap as_pose(const CArray& a, const Skeleton& s, const char* what);
 ConstRowMap as_poses(const CArray& a, const Skeleton& s, const char* what);
 
 // Moves an Eigen matrix into a numpy array that owns it (no copy; Fortran order).
-py::array to_numpy(Eigen::MatrixXd&& m);
+py::array owned_array(Eigen::MatrixXd&& m);
 // The same for a symmetric matrix, in C order when it is exactly symmetric (the
 // column-major data then reads the same as rows), so it saves as a plain .npy.
 py::array symmetric_to_numpy(Eigen::MatrixXd&& m);
 // A copy in C order (small results: Jacobians, tensors).
-py::array to_numpy_c(const Eigen::Ref<const Eigen::MatrixXd>& m);
-py::array to_numpy(const Eigen::Ref<const Eigen::VectorXd>& v);
-py::array to_numpy(const RowMatrixXd& m);
+py::array copy_array(const Eigen::Ref<const Eigen::MatrixXd>& m);
+py::array copy_vector(const Eigen::Ref<const Eigen::VectorXd>& v);
+py::array copy_rows(const RowMatrixXd& m);
 // A writable view of a row-major matrix owned by `owner` (kept alive by the array).
 py::array view(RowMatrixXd& m, py::handle owner);
 // int vector -> int64 ndarray.
-py::array to_numpy(const std::vector<int>& v);
+py::array int_array(const std::vector<int>& v);
 
 // Throws a ValueError (through pybind11) with this message.
 [[noreturn]] void value_error(const std::string& message);

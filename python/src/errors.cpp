@@ -1,6 +1,8 @@
 // posegeo's C++ exceptions as Python exceptions, with the CLI's messages:
 // InputError -> posegeo.FormatError (str "FILE:LINE: message", .file, .line,
 // .message), UsageError -> ValueError.
+#include <pybind11/eval.h>
+
 #include "bindings.hpp"
 #include "posegeo/error.hpp"
 

@@ -230,7 +230,7 @@ included, file order) and the channel values of every frame (see :func:`load_bvh
           [](const BvhMotion& b) {
             std::vector<int> p;
             for (const auto& j : b.joints) p.push_back(j.parent);
-            return to_numpy(p);
+            return int_array(p);
           },
           "Parent joint index of every joint (int64, -1 for the root).")
       .def_property_readonly(
@@ -266,7 +266,7 @@ included, file order) and the channel values of every frame (see :func:`load_bvh
           [](const BvhMotion& b) {
             std::vector<int> c;
             for (const auto& j : b.joints) c.push_back(j.channel_offset);
-            return to_numpy(c);
+            return int_array(c);
           },
           "Column of each joint's first channel in `values` (int64).")
       .def_property_readonly(
@@ -375,7 +375,7 @@ array frames × dofs such as a geodesic curve) converted on `skeleton` (see
           py::gil_scoped_release release;
           M = read_npy(p);
         }
-        return to_numpy(M);
+        return copy_rows(M);
       },
       py::arg("path"), "read_npy(path) -> ndarray\n\nReads a 2-D float64 .npy file (as written by the CLI).");
 }

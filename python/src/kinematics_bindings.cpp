@@ -54,7 +54,7 @@ py::array jacobian_of(const Skeleton& s, const CArray& theta) {
   auto t = as_pose(theta, s, "theta");
   Eigen::MatrixXd J(3 * s.joints(), s.dofs);
   jacobian(s, t, J);
-  return to_numpy_c(J);
+  return copy_array(J);
 }
 
 py::array bone_directions_of(const Skeleton& s, const CArray& theta) {
@@ -87,7 +87,7 @@ Analytic Jacobian J = ∂F/∂θ of the pose-only F, (3·joints) × dofs; row 3j
 coordinate k of joint j.)doc");
   cls.def(
       "metric_tensor",
-      [](const Skeleton& s, const CArray& theta) { return to_numpy_c(metric_tensor(s, as_pose(theta, s, "theta"))); },
+      [](const Skeleton& s, const CArray& theta) { return copy_array(metric_tensor(s, as_pose(theta, s, "theta"))); },
       py::arg("theta"), "metric_tensor(theta) -> ndarray\n\nThe metric tensor G(θ) = JᵀJ (dofs × dofs).");
   cls.def(
       "metric_trace",

@@ -29,63 +29,42 @@ PyObject* named_tuple(py::module_& m, const char* name, std::vector<std::string>
 
 py::object make(PyObject* type, const py::tuple& values) { return py::reinterpret_borrow<py::object>(type)(*values); }
 
+// The library validates the rest (std::invalid_argument -> ValueError).
 Eigen::MatrixXd distance_matrix(const CArray& D) { return as_square(D, "D"); }
-
-void check_indices(const std::vector<int>& idx, Eigen::Index n, const char* what) {
-  for (std::size_t i = 0; i < idx.size(); ++i)
-    if (idx[i] < 0 || idx[i] >= n)
-      value_error(std::string(what) + "[" + std::to_string(i) + "] = " + std::to_string(idx[i]) +
-                  " is not a row of D (0.." + std::to_string(n - 1) + ")");
-}
-
-void check_labels(const std::vector<int>& labels, Eigen::Index n, const char* what) {
-  if (static_cast<Eigen::Index>(labels.size()) != n)
-    value_error(std::string(what) + ": expected " + std::to_string(n) + " labels (one per row of D), got " +
-                std::to_string(labels.size()));
-}
-
-void check_bandwidth(double h) {
-  if (!(h > 0) || !std::isfinite(h)) value_error("bandwidth must be a positive number");
-}
 
 py::object mds(const CArray& D, int dims) {
   Eigen::MatrixXd M = distance_matrix(D);
-  if (dims < 1 || dims > M.rows())
-    value_error("dims must be between 1 and n = " + std::to_string(M.rows()) + " (got " + std::to_string(dims) + ")");
   MdsResult r;
   {
     py::gil_scoped_release release;
     r = classical_mds(M, dims);
   }
-  return make(mds_result_type, py::make_tuple(to_numpy(std::move(r.coordinates)),
-                                              to_numpy(Eigen::Ref<const Eigen::VectorXd>(r.eigenvalues)),
+  return make(mds_result_type, py::make_tuple(owned_array(std::move(r.coordinates)),
+                                              copy_vector(r.eigenvalues),
                                               r.first_component_share));
 }
 
 py::object medoid_shift_of(const CArray& D, double bandwidth, bool return_modes) {
   Eigen::MatrixXd M = distance_matrix(D);
-  check_bandwidth(bandwidth);
   MedoidShiftResult r;
   {
     py::gil_scoped_release release;
     r = medoid_shift(M, bandwidth);
   }
-  if (return_modes) return py::make_tuple(to_numpy(r.labels), to_numpy(r.modes));
-  return to_numpy(r.labels);
+  if (return_modes) return py::make_tuple(int_array(r.labels), int_array(r.modes));
+  return int_array(r.labels);
 }
 
 py::object bandwidth_search(const CArray& D, int k, int max_steps) {
   Eigen::MatrixXd M = distance_matrix(D);
-  if (k < 1) value_error("k must be at least 1 (got " + std::to_string(k) + ")");
-  if (max_steps < 1) value_error("max_steps must be at least 1 (got " + std::to_string(max_steps) + ")");
   std::optional<BandwidthSearch> r;
   {
     py::gil_scoped_release release;
     r = bandwidth_for_clusters(M, k, max_steps);
   }
   if (!r) return py::none();
-  return make(bandwidth_search_type, py::make_tuple(r->bandwidth, to_numpy(r->result.labels),
-                                                    to_numpy(r->result.modes), r->result.clusters, r->steps));
+  return make(bandwidth_search_type, py::make_tuple(r->bandwidth, int_array(r->result.labels),
+                                                    int_array(r->result.modes), r->result.clusters, r->steps));
 }
 
 }  // namespace
@@ -122,15 +101,12 @@ the largest eigenvalues of B = −½·J·D²·J, and the share of the first comp
       "nearest_neighbours",
       [](const CArray& D, const std::vector<int>& queries, const std::vector<int>& references) {
         Eigen::MatrixXd M = distance_matrix(D);
-        check_indices(queries, M.rows(), "queries");
-        check_indices(references, M.rows(), "references");
-        if (references.empty() && !queries.empty()) value_error("references must not be empty");
         std::vector<int> nn;
         {
           py::gil_scoped_release release;
           nn = nearest_neighbours(M, queries, references);
         }
-        return to_numpy(nn);
+        return int_array(nn);
       },
       py::arg("D"), py::arg("queries"), py::arg("references"),
       R"doc(nearest_neighbours(D, queries, references) -> ndarray
@@ -152,7 +128,6 @@ none was found within `max_steps` steps.)doc");
       "silhouette_score",
       [](const CArray& D, const std::vector<int>& labels) {
         Eigen::MatrixXd M = distance_matrix(D);
-        check_labels(labels, M.rows(), "labels");
         py::gil_scoped_release release;
         return silhouette_score(M, labels);
       },
@@ -162,9 +137,6 @@ none was found within `max_steps` steps.)doc");
   m.def(
       "cluster_accuracy",
       [](const std::vector<int>& clusters, const std::vector<int>& classes) {
-        if (clusters.size() != classes.size())
-          value_error("clusters and classes must have the same length (got " + std::to_string(clusters.size()) +
-                      " and " + std::to_string(classes.size()) + ")");
         return cluster_accuracy(clusters, classes);
       },
       py::arg("clusters"), py::arg("classes"),
@@ -173,11 +145,6 @@ none was found within `max_steps` steps.)doc");
   m.def(
       "mann_whitney_u",
       [](const std::vector<double>& x, const std::vector<double>& y) {
-        for (double v : x)
-          if (!std::isfinite(v)) value_error("x contains NaN or infinity");
-        for (double v : y)
-          if (!std::isfinite(v)) value_error("y contains NaN or infinity");
-        if (x.empty() || y.empty()) value_error("x and y must not be empty");
         MannWhitneyResult r = mann_whitney_u(x, y);
         return make(mann_whitney_type, py::make_tuple(r.u, r.z, r.p, r.exact));
       },

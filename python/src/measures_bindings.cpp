@@ -15,7 +15,9 @@ namespace posegeo::python {
 namespace {
 
 void check_segments(int segments) {
-  if (segments < 1) value_error("segments must be at least 1 (got " + std::to_string(segments) + ")");
+  // The library checks too; the same words, before any work is done.
+  if (segments < 1 || segments > 1000000)
+    value_error("segments must be between 1 and 1000000, not " + std::to_string(segments));
 }
 
 std::vector<std::string> metric_names() {
@@ -38,6 +40,7 @@ py::dict report(const GeodesicSummary& g, int segments) {
   d["message"] = g.message;
   d["seconds"] = g.seconds;
   d["segments"] = segments;
+  d["curve"] = "geodesic";
   return d;
 }
 
@@ -90,7 +93,9 @@ py::tuple geodesic_of(const Skeleton& s, const CArray& a, const CArray& b, int s
     g = geodesic(s, x, y, o);
     if (line) g.curve = straight_line(x, y, segments);
   }
-  return py::make_tuple(to_numpy(g.curve), report(g.summary, segments));
+  py::dict r = report(g.summary, segments);
+  if (line) r["curve"] = "line";
+  return py::make_tuple(copy_rows(g.curve), r);
 }
 
 // Options of the matrix functions; a Python progress callback is called with the
@@ -153,7 +158,7 @@ py::array cross_of(const Skeleton& s, const CArray& a, const CArray& b, const st
     D = cross_distances(s, A, B, call.options);
   }
   call.rethrow();
-  return to_numpy(std::move(D));
+  return owned_array(std::move(D));
 }
 
 }  // namespace
@@ -205,7 +210,7 @@ segments). `limits` keeps the interior points inside the ASF joint limits
         check_segments(segments);
         auto x = as_vector(a, "a");
         auto y = as_vector(b, "b", x.size());
-        return to_numpy(straight_line(x, y, segments));
+        return copy_rows(straight_line(x, y, segments));
       },
       py::arg("a"), py::arg("b"), py::arg("segments") = 10,
       "straight_line(a, b, segments=10) -> ndarray\n\nθₙ = a + (n/N)(b − a), n = 0…N: (N+1) × dofs.");

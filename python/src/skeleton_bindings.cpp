@@ -21,13 +21,13 @@ std::vector<std::string> bone_names(const Skeleton& s) {
 py::array joint_parents(const Skeleton& s) {
   std::vector<int> p{-1};
   for (const Bone& b : s.bones) p.push_back(b.parent + 1);  // bone b ends at joint b+1; the root bone is -1
-  return to_numpy(p);
+  return int_array(p);
 }
 
 py::array bone_parents(const Skeleton& s) {
   std::vector<int> p;
   for (const Bone& b : s.bones) p.push_back(b.parent);
-  return to_numpy(p);
+  return int_array(p);
 }
 
 py::array lengths(const Skeleton& s) {
@@ -43,7 +43,7 @@ py::array directions(const Skeleton& s) {
   return out;
 }
 
-py::array dof_bones(const Skeleton& s) { return to_numpy(s.dof_bone); }
+py::array dof_bones(const Skeleton& s) { return int_array(s.dof_bone); }
 
 std::string repr(const Skeleton& s) {
   return "<posegeo.Skeleton '" + s.name + "' from '" + s.source + "': " + std::to_string(s.joints()) +
@@ -81,10 +81,10 @@ numbers). Lengths are in the ASF length unit (CMU: ``length 0.45``).
       .def_property_readonly("directions", &directions,
                              "Rest directions d_b of the bones (bones × 3), global frame, as written in the file.")
       .def_property_readonly(
-          "lower_limits", [](const Skeleton& s) { return to_numpy(s.lower_limits()); },
+          "lower_limits", [](const Skeleton& s) { return copy_vector(s.lower_limits()); },
           "Lower joint limits per dof (dofs,), radians; -inf where the ASF gives none.")
       .def_property_readonly(
-          "upper_limits", [](const Skeleton& s) { return to_numpy(s.upper_limits()); },
+          "upper_limits", [](const Skeleton& s) { return copy_vector(s.upper_limits()); },
           "Upper joint limits per dof (dofs,), radians; +inf where the ASF gives none.")
       .def("find_bone", &Skeleton::find_bone, py::arg("name"), "Index of the bone called `name`, -1 when absent.")
       .def("same_topology",

@@ -1,6 +1,7 @@
 #include "posegeo/io/amc.hpp"
 
 #include <charconv>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -185,6 +186,7 @@ Motion AmcParser::run(double fps) {
         root.reserve(est * 6);
         numbers.reserve(est);
       }
+      if (frame_index_ + 1 >= INT_MAX) fail("too many frames");
       header = false;
       ++frame_index_;
       frame_number_ = number;
@@ -203,7 +205,7 @@ Motion AmcParser::run(double fps) {
     if (name[0] == ':') fail("header keyword " + scan::quote(name) + " after the first frame");
     if (frame_index_ < 0) fail("line for " + scan::quote(name) + " before the first frame number");
     const int si = table.find(name, slots_);
-    if (si < 0) fail("unknown bone " + scan::quote(name) + " (not in the skeleton " + sk_.source + ")");
+    if (si < 0) fail("unknown bone " + scan::quote(name) + " (not in the skeleton)");
     const Slot& s = slots_[si];
     if (seen_[si] == frame_index_)
       fail("'" + std::string(s.name) + "' appears twice in frame " + std::to_string(frame_number_));

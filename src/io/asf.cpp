@@ -120,7 +120,7 @@ void AsfParser::check_open_blocks(const char* where) {
 }
 
 void AsfParser::section_line(std::string_view key, scan::Tokens& t) {
-  check_open_blocks(":section");
+  check_open_blocks(std::string(key.substr(0, 40)).c_str());
   if (key == ":version" || key == ":documentation") {
     section_ = Section::other;
   } else if (key == ":name") {
@@ -284,10 +284,13 @@ void AsfParser::bone_line(std::string_view key, scan::Tokens& t) {
     no_more(t, "length");
     have_length_ = true;
   } else if (key == "axis") {
-    numbers(t, "axis", bone_.axis_angles.data(), 3);
+    // The file gives the angles about x, y, z; Bone keeps them in the order's letters.
+    double xyz[3];
+    numbers(t, "axis", xyz, 3);
     std::string_view tok;
     if (!t.next(tok)) fail("axis needs an Euler order after its 3 angles, like XYZ");
     bone_.axis_order = euler_order(tok);
+    for (int i = 0; i < 3; ++i) bone_.axis_angles[i] = xyz[static_cast<int>(bone_.axis_order[i])];
     no_more(t, "axis");
   } else if (key == "dof") {
     if (have_dof_) fail("second dof line in a bone block");
@@ -370,7 +373,7 @@ void AsfParser::link_hierarchy() {
         // c is the top of its tree (it has no parent yet): p under c closes a cycle.
         const int rp = find(p);
         if (top[rp] == c)
-          fail_at(h.line, "hierarchy has a cycle: '" + h.names[0] + "' is '" + b.name + "' or below it");
+          fail_at(h.line, "hierarchy has a cycle through '" + b.name + "' and '" + h.names[0] + "'");
         const int rc = find(c);
         uf[rc] = rp;
       }
@@ -444,6 +447,11 @@ Skeleton AsfParser::run() {
   if (sk_.bones.empty()) fail_at(bonedata_line_, "no bones in :bonedata");
   link_hierarchy();
 
+  // Root orientation: about x, y, z in the file, in the axis order's letters in Root.
+  {
+    const Eigen::Vector3d xyz = sk_.root.orientation;
+    for (int i = 0; i < 3; ++i) sk_.root.orientation[i] = xyz[static_cast<int>(sk_.root.axis_order[i])];
+  }
   if (sk_.degrees) {
     constexpr double k = std::numbers::pi / 180.0;
     sk_.root.orientation *= k;

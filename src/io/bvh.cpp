@@ -1,7 +1,9 @@
 #include "posegeo/io/bvh.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <charconv>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -86,13 +88,13 @@ class BvhParser {
  private:
   [[noreturn]] void fail(const std::string& msg) const { throw InputError(bvh_.source, ts_.tok_line(), msg); }
   [[noreturn]] void fail_at(long line, const std::string& msg) const { throw InputError(bvh_.source, line, msg); }
-  std::string_view need(const char* what) {
+  std::string_view need(const std::string& what) {
     std::string_view tok;
-    if (!ts_.next(tok)) fail_at(ts_.line(), std::string("unexpected end of file: expected ") + what);
+    if (!ts_.next(tok)) fail_at(ts_.line(), "unexpected end of file: expected " + what);
     return tok;
   }
   double number(const char* what) {
-    std::string_view tok = need(what);
+    std::string_view tok = need(std::string("a number for ") + what);
     double v = 0;
     Num st = scan::parse_double(tok, v);
     if (st != Num::ok) fail(std::string(what) + ": " + scan::number_message(st, tok));
@@ -118,6 +120,7 @@ void BvhParser::open_joint(const std::string& name, bool end_site) {
   j.name = name;
   j.parent = open_.empty() ? -1 : open_.back();
   j.end_site = end_site;
+  j.channel_offset = bvh_.channels;
   open_.push_back(static_cast<int>(bvh_.joints.size()));
   open_line_.push_back(ts_.tok_line());
   bvh_.joints.push_back(std::move(j));
@@ -166,6 +169,7 @@ void BvhParser::hierarchy() {
       if (joint.end_site) fail("CHANNELS in an End Site");
       if (has_channels_[j]) fail("second CHANNELS in '" + joint.name + "'");
       has_channels_[j] = true;
+      const long channels_line = ts_.tok_line();
       std::string_view ntok = need("a channel count");
       long n = 0;
       if (scan::parse_long(ntok, n) != Num::ok || n < 0 || n > kMaxChannelsPerJoint)
@@ -176,7 +180,7 @@ void BvhParser::hierarchy() {
         const bool more = ts_.peek(c);
         const int ci = more ? channel_index(c) : -1;
         if (ci < 0)
-          fail_at(ts_.tok_line(), "CHANNELS says " + std::to_string(n) + " but lists " + std::to_string(k) +
+          fail_at(channels_line, "CHANNELS says " + std::to_string(n) + " but lists " + std::to_string(k) +
                                       " channel names" + (more ? " (then " + scan::quote(c) + ")" : ""));
         ts_.next(c);
         if (used[ci]) fail("channel " + scan::quote(c) + " appears twice");
@@ -185,8 +189,7 @@ void BvhParser::hierarchy() {
       }
       std::string_view c;
       if (ts_.peek(c) && channel_index(c) >= 0) {
-        ts_.next(c);
-        fail("CHANNELS says " + std::to_string(n) + " but lists more channel names");
+        fail_at(channels_line, "CHANNELS says " + std::to_string(n) + " but lists more channel names");
       }
       joint.channel_offset = bvh_.channels;
       bvh_.channels += static_cast<int>(n);
@@ -212,6 +215,7 @@ void BvhParser::hierarchy() {
 
 void BvhParser::motion() {
   std::string_view tok = need("'Frames:'");
+  const long frames_line = ts_.tok_line();
   long frames = 0;
   std::string_view count;
   if (scan::iequals(tok, "Frames:")) {
@@ -248,6 +252,7 @@ void BvhParser::motion() {
     p = nl ? nl + 1 : end;
     if (ln.empty()) continue;
     if (have == frames) fail_at(line, "more frame lines than 'Frames: " + std::to_string(frames) + "'");
+    if (have == INT_MAX) fail_at(line, "too many frames");
     scan::Tokens t(ln);
     std::string_view v;
     int k = 0;
@@ -262,9 +267,10 @@ void BvhParser::motion() {
       fail_at(line, "frame line has " + std::to_string(k) + " values, expected " + std::to_string(nc) + " (the CHANNELS)");
     ++have;
   }
-  if (have < frames && nc > 0)
+  if (nc == 0 && frames > 0)
+    fail_at(frames_line, "a BVH without channels cannot hold frames ('Frames: " + std::to_string(frames) + "')");
+  if (have < frames)
     fail_at(line < 1 ? 1 : line, "file ends after " + std::to_string(have) + " of " + std::to_string(frames) + " frames");
-  if (nc == 0) have = frames;
   bvh_.values.resize(have, nc);
   if (nc > 0) std::memcpy(bvh_.values.data(), values.data(), values.size() * sizeof(double));
 }
@@ -407,13 +413,14 @@ std::string format_bvh(const BvhMotion& bvh) {
   if (n == 0 || bvh.joints[0].parent != -1) throw InputError(bvh.source, 0, "BVH has no root joint");
   int running = 0;
   for (const BvhJoint& jt : bvh.joints) {
-    if (jt.channel_offset != running) throw InputError(bvh.source, 0, "BVH channel offsets are not in joint order");
+    if (!jt.channels.empty() && jt.channel_offset != running) throw InputError(bvh.source, 0, "BVH channel offsets are not in joint order");
     running += static_cast<int>(jt.channels.size());
   }
   if (running != bvh.values.cols() || running != bvh.channels)
     throw InputError(bvh.source, 0, "BVH channel count does not match its values");
   std::vector<int> open;  // joints whose '{' is written but not closed
-  auto indent = [&](std::size_t depth) { out.append(depth, '\t'); };
+  // Indentation is capped so that a deep chain does not make the text quadratic.
+  auto indent = [&](std::size_t depth) { out.append(std::min<std::size_t>(depth, 32), '\t'); };
   auto close_to = [&](int parent) {
     while (!open.empty() && open.back() != parent) {
       open.pop_back();

@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "posegeo/error.hpp"
@@ -9,8 +10,16 @@
 namespace posegeo::gz {
 
 std::string inflate(std::string_view data, const std::string& name, std::size_t max_bytes) {
+  // The gzip trailer holds the inflated size (mod 2^32, last member only): a
+  // hint that saves regrowing, trusted only within deflate's 1032:1 bound.
+  std::size_t hint = data.size() * 4;
+  if (data.size() >= 18) {
+    const auto* t = reinterpret_cast<const unsigned char*>(data.data() + data.size() - 4);
+    const std::size_t isize = t[0] | t[1] << 8 | t[2] << 16 | static_cast<std::size_t>(t[3]) << 24;
+    if (isize >= data.size() && isize <= data.size() * 1032) hint = isize + 1;
+  }
   std::string out;
-  out.resize(data.size() < (1u << 16) ? (1u << 18) : data.size() * 4);
+  out.resize(std::min(std::max<std::size_t>(hint, 1u << 16), max_bytes));
   std::size_t have = 0;
   z_stream zs{};
   if (inflateInit2(&zs, 15 + 16) != Z_OK) throw InputError(name, 0, "cannot start gzip decompression");

@@ -57,9 +57,10 @@ void write_npy(const std::string& path, const Eigen::Ref<const Matrix>& m) {
   static_assert(std::endian::native == std::endian::little, "write_npy assumes a little-endian host");
   const std::size_t at = out.size();
   out.resize(at + bytes);
+  // Row by row: a Ref may have an outer stride.
   for (Eigen::Index r = 0; r < m.rows(); ++r)
     if (m.cols() > 0)
-      std::memcpy(out.data() + at + static_cast<std::size_t>(r * m.cols()) * sizeof(double), &m(r, 0),
+      std::memcpy(out.data() + at + static_cast<std::size_t>(r * m.cols()) * sizeof(double), m.row(r).data(),
                   static_cast<std::size_t>(m.cols()) * sizeof(double));
   write_file_atomic(path, out);
 }

@@ -30,6 +30,13 @@ void fix_signs(Eigen::MatrixXd& V) {
   }
 }
 
+// ‖B‖_F by a plain loop (Eigen's AVX-512 reduction trips a GCC 12 -Wmaybe-uninitialized).
+double frobenius(const Eigen::MatrixXd& B) {
+  double s = 0.0;
+  for (Eigen::Index i = 0; i < B.size(); ++i) s += B.data()[i] * B.data()[i];
+  return std::sqrt(s);
+}
+
 // λ1 / Σλ⁺ from a full spectrum (any order).
 double share_from_spectrum(const Eigen::VectorXd& lambda) {
   Eigen::VectorXd sorted = lambda;
@@ -65,40 +72,36 @@ struct ShiftedGramOp {
 };
 
 // The k eigenpairs at one end of the spectrum of B (values sorted descending for the top,
-// ascending for the bottom). False when Lanczos does not converge.
+// ascending for the bottom). False when Lanczos does not converge within `restarts`.
 bool lanczos(const Eigen::MatrixXd& B, double mu, int k, bool top, Eigen::VectorXd& values,
-             Eigen::MatrixXd* vectors) {
+             Eigen::MatrixXd* vectors, int restarts = 1000) {
   const auto n = static_cast<int>(B.rows());
   ShiftedGramOp op{B, mu};
   const int ncv = std::min(n, std::max(2 * k + 1, k + 20));
   Spectra::SymEigsSolver<ShiftedGramOp> solver(op, k, ncv);
   solver.init();
   const auto rule = top ? Spectra::SortRule::LargestAlge : Spectra::SortRule::SmallestAlge;
-  solver.compute(rule, 1000, 1e-12, rule);
+  solver.compute(rule, restarts, 1e-12, rule);
   if (solver.info() != Spectra::CompInfo::Successful) return false;
   values = solver.eigenvalues().array() - mu;
   if (vectors) *vectors = solver.eigenvectors();
   return true;
 }
 
-// Σλ⁺ = trace(B) − Σλ⁻, the negative eigenvalues from the bottom in doubling batches until
-// the least negative one found is > −1e-13·μ (see the header). False -> use the dense solve.
+// Σλ⁺ = trace(B) − Σλ⁻ from the kShareBatch most negative eigenvalues, valid when the least
+// negative of them is > −1e-13·μ (see the header). False -> use the dense solve. The restart
+// cap keeps a failed try cheap: a spectrum whose bottom is a continuum of significant negative
+// eigenvalues converges slowly and goes to the dense solve anyway.
+constexpr int kShareBatch = 8;
 bool lanczos_share(const Eigen::MatrixXd& B, double mu, double& share) {
-  const auto n = static_cast<int>(B.rows());
-  Eigen::VectorXd top;
+  if (B.rows() < 4 * kShareBatch) return false;
+  Eigen::VectorXd top, bottom;
   if (!lanczos(B, mu, 1, true, top, nullptr)) return false;
-  const double threshold = -1e-13 * mu;
+  if (!lanczos(B, mu, kShareBatch, false, bottom, nullptr, 30)) return false;
+  if (!(bottom[kShareBatch - 1] > -1e-13 * mu)) return false;
   double negative = 0.0;
-  for (int k = 8;; k *= 2) {
-    if (k > n / 4) return false;
-    Eigen::VectorXd bottom;
-    if (!lanczos(B, mu, k, false, bottom, nullptr)) return false;
-    if (bottom[k - 1] > threshold || bottom[k - 1] >= 0) {
-      for (int i = k - 1; i >= 0; --i)  // smallest magnitudes first
-        if (bottom[i] < 0) negative += bottom[i];
-      break;
-    }
-  }
+  for (int i = kShareBatch - 1; i >= 0; --i)  // smallest magnitudes first
+    if (bottom[i] < 0) negative += bottom[i];
   const double positive = B.trace() - negative;
   share = positive > 0 && top[0] > 0 ? top[0] / positive : 0.0;
   return true;
@@ -108,7 +111,7 @@ bool lanczos_share(const Eigen::MatrixXd& B, double mu, double& share) {
 double share_of_gram(const Eigen::MatrixXd& B) {
 #ifdef POSEGEO_HAVE_SPECTRA
   if (B.rows() > kMdsDenseShareLimit) {
-    const double mu = 2.0 * B.norm();
+    const double mu = 2.0 * frobenius(B);
     double share = 0.0;
     if (mu > 0 && lanczos_share(B, mu, share)) return share;
   }
@@ -144,7 +147,7 @@ MdsResult classical_mds(const Eigen::MatrixXd& D, int dims) {
   bool done = false;
 #ifdef POSEGEO_HAVE_SPECTRA
   if (n > 64 && 2 * dims < n) {
-    const double mu = 2.0 * B.norm();
+    const double mu = 2.0 * frobenius(B);
     done = mu > 0 && lanczos(B, mu, dims, true, result.eigenvalues, &vectors);
   }
 #endif

@@ -31,12 +31,28 @@ struct Workspace {
   Eigen::MatrixXd S;  // S(j, i) = Σ_k D_jk² w_ik
 };
 
+// The inputs of one medoid-shift run that do not depend on h.
+struct Prepared {
+  Eigen::MatrixXd D2;  // D∘D
+  Eigen::MatrixXd Dt;  // Dᵀ, only when D is not exactly symmetric (W(k, i) needs D(i, k))
+  const Eigen::MatrixXd* kernel_distances;
+};
+
+void prepare(const Eigen::MatrixXd& D, Prepared& p) {
+  p.D2 = D.cwiseAbs2();
+  p.kernel_distances = &D;
+  if (D != D.transpose()) {
+    p.Dt = D.transpose();
+    p.kernel_distances = &p.Dt;
+  }
+}
+
 // m(i) = argmin_j S(j, i), smallest j on ties.
-std::vector<int> shift_map(const Eigen::MatrixXd& D, const Eigen::MatrixXd& D2, double h,
-                           Workspace& ws) {
-  const Eigen::Index n = D.rows();
+std::vector<int> shift_map(const Prepared& p, double h, Workspace& ws) {
+  const Eigen::MatrixXd& D2 = p.D2;
+  const Eigen::Index n = D2.rows();
   // −½(D/h)² rather than −D²/(2h²): no 0·inf when h² underflows.
-  ws.W = (-0.5 * (D.transpose().array() / h).square()).exp().matrix();
+  ws.W = (-0.5 * (p.kernel_distances->array() / h).square()).exp().matrix();
   ws.S.resize(n, n);
   const MatrixView a(D2.data(), n, n, Eigen::OuterStride<>(n));
   const MatrixView b(ws.W.data(), n, n, Eigen::OuterStride<>(n));
@@ -91,8 +107,10 @@ MedoidShiftResult clusters_of(const std::vector<int>& m) {
 std::vector<int> medoid_shift_map(const Eigen::MatrixXd& D, double bandwidth) {
   check_input(D);
   check_bandwidth(bandwidth);
+  Prepared p;
+  prepare(D, p);
   Workspace ws;
-  return shift_map(D, D.cwiseAbs2(), bandwidth, ws);
+  return shift_map(p, bandwidth, ws);
 }
 
 MedoidShiftResult medoid_shift(const Eigen::MatrixXd& D, double bandwidth) {
@@ -114,9 +132,10 @@ std::optional<BandwidthSearch> bandwidth_for_clusters(const Eigen::MatrixXd& D, 
       d_max = std::max(d_max, d);
     }
 
-  const Eigen::MatrixXd D2 = D.cwiseAbs2();
+  Prepared p;
+  prepare(D, p);
   Workspace ws;
-  auto run = [&](double h) { return clusters_of(shift_map(D, D2, h, ws)); };
+  auto run = [&](double h) { return clusters_of(shift_map(p, h, ws)); };
 
   if (d_max == 0) {  // all points coincide: one cluster at any bandwidth
     if (k != 1) return std::nullopt;

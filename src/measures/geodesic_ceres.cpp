@@ -5,6 +5,9 @@
 // evaluation point and the blocks only copy them.
 #include <ceres/ceres.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>  // DEVONLY
 #include <memory>
 #include <vector>
 
@@ -155,9 +158,11 @@ GeodesicReport solve_geodesic_ceres(const GeodesicProblem& p) {
   }
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
+  if (std::getenv("POSEGEO_CERES_REPORT")) std::fprintf(stderr, "%s\n", summary.FullReport().c_str());  // DEVONLY
 
+  // summary.iterations[0] is the start, which Ceres also counts as a successful step.
   r.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
-  r.successful_steps = summary.num_successful_steps;
+  r.successful_steps = std::max(summary.num_successful_steps - 1, 0);
   r.converged = summary.termination_type == ceres::CONVERGENCE;
   r.status = r.converged                                    ? "converged"
              : summary.termination_type == ceres::NO_CONVERGENCE ? "max_iterations"

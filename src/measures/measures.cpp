@@ -2,6 +2,7 @@
 // (conventions.md, "Measures").
 #include "posegeo/measures.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "measure_checks.hpp"
@@ -54,6 +55,7 @@ double spheres_distance(const Skeleton& s, PoseRef_ a, PoseRef_ b) {
     const double l = s.bones[k].length;
     if (!(l > 0)) continue;  // a zero-length bone has no sphere
     const Eigen::Vector3d u = w.ua.col(k), v = w.ub.col(k);
+    if (u == v) continue;  // exactly 0, whatever contraction does to u × u
     // atan2 of |u×v| and u·v: accurate at 0 and π, and blind to |d_b| ≠ 1.
     const double angle = std::atan2(u.cross(v).norm(), u.dot(v));
     sum += (l * angle) * (l * angle);

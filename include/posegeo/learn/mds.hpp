@@ -6,7 +6,7 @@
 // for a non-Euclidean D, B also has negative eigenvalues (they get no coordinates).
 //
 // Solvers. The top `dims` eigenpairs come from Spectra's Lanczos solver (SymEigsSolver, run on
-// B + μI, μ = ‖B‖_F, so its convergence test is relative to the scale of B and not of each
+// B + μI, μ = 2‖B‖_F, so its convergence test is relative to the scale of B and not of each
 // eigenvalue, which lets eigenvalues near 0 converge) when Spectra is available and
 // n > 64 and dims < n/2; otherwise (or if Lanczos does not converge) from Eigen's dense
 // SelfAdjointEigenSolver. Sign convention: the entry of largest |.| of each eigenvector is
@@ -15,12 +15,13 @@
 // first_component_share = λ1 / Σ_{λᵢ>0} λᵢ over ALL eigenvalues of B:
 //  * n ≤ kMdsDenseShareLimit: exact, all eigenvalues from a dense values-only eigensolve
 //    (O(n³); ~0.05 s at n = 500).
-//  * larger n (Spectra only): Σλ⁺ = trace(B) − Σλ⁻. The negative eigenvalues are found from
-//    the bottom of the spectrum with Lanczos in doubling batches (8, 16, 32, …) until the least
-//    negative eigenvalue of a batch is > −1e-13·μ; all eigenvalues not found lie in
-//    (−1e-13·μ, ∞), so the sum misses at most n·1e-13·‖B‖_F (≈ the rounding error of a dense
-//    solve). Near-Euclidean matrices stop after the first batch. When the batch would exceed
-//    n/4 eigenvalues, or Lanczos fails, the dense values-only solve is used instead.
+//  * larger n (Spectra only): Σλ⁺ = trace(B) − Σλ⁻. The 8 most negative eigenvalues are found
+//    with Lanczos (on B + μI, as above); if the least negative of them is > −1e-13·μ, every
+//    eigenvalue not found lies in (−1e-13·μ, ∞), so the sum misses at most n·1e-13·μ (about
+//    the rounding error of a dense solve). That is the case for near-Euclidean D (B has only
+//    rounding-level negative eigenvalues): ~0.3 s at n = 1100 instead of ~0.7 s dense.
+//    Otherwise (significant negative eigenvalues, or Lanczos fails) the dense values-only
+//    solve is used (O(n³): ~0.7 s at n = 1100, ~10 s at n = 3000).
 // If B has no positive eigenvalue (all distances 0, or n = 1) the share is 0.
 //
 // D must be square with finite entries; it is used through ½(D∘D + (D∘D)ᵀ), i.e. as if

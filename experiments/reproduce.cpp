@@ -1,0 +1,174 @@
+// posegeo::reproduce: runs every experiment in order, collects results.json,
+// draws the figures and writes the report.
+#include "posegeo/reproduce.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+
+#include "experiments.hpp"
+#include "posegeo/error.hpp"
+#include "posegeo/io/text_file.hpp"
+
+namespace posegeo {
+
+nlohmann::json reproduce(const ReproduceOptions& options) {
+  namespace fs = std::filesystem;
+  using experiments::Context;
+  using experiments::DataSet;
+  const auto start = std::chrono::steady_clock::now();
+  if (options.data_dir.empty()) throw UsageError("reproduce: no data folder given");
+  if (options.out_dir.empty()) throw UsageError("reproduce: no output folder given");
+
+  Context ctx;
+  ctx.options = options;
+  ctx.threads = experiments::resolve_threads(options.threads);
+  DataSet data(options.data_dir);
+  if (data.size() == 0) throw InputError(options.data_dir + "/manifest.tsv", 0, "lists no trials");
+  ctx.data = &data;
+
+  const std::string out = options.out_dir;
+  ctx.figures_data_dir = out + "/figures-data";
+  std::error_code ec;
+  for (const std::string& d : {out, out + "/figures", ctx.figures_data_dir}) {
+    fs::create_directories(d, ec);
+    if (ec || !fs::is_directory(d)) throw InputError(d, 0, "cannot create folder: " + ec.message());
+  }
+  // Figures and their data from an earlier run must not pass for this run's.
+  for (const char* f : {"fig1b.png", "fig3a.png", "fig3b.png", "fig4a.png", "fig4b.png", "fig4c.png"})
+    fs::remove(out + "/figures/" + f, ec);
+  for (const char* f : {"fig1b.json", "fig3a.json", "fig3a_trace.npy", "fig3b.json", "fig4ab.json",
+                        "fig4c.json", "figures.log"})
+    fs::remove(ctx.figures_data_dir + "/" + f, ec);
+
+  // Cross-trial experiments evaluate F on one skeleton: the first trial's ASF.
+  ctx.reference_asf = data.entry(0).asf;
+  ctx.reference = &data.skeleton(ctx.reference_asf);
+
+  long manifest_frames = 0;
+  for (const ManifestEntry& e : data.manifest()) manifest_frames += e.frames;
+
+  nlohmann::json results;
+  results["seed"] = options.seed;
+  results["quick"] = options.quick;
+  results["exact"] = options.exact;
+  results["threads"] = ctx.threads;
+  results["paper"] = "Hauberg & Pedersen, Spatial measures between human poses for classification and "
+                     "understanding, AMDO 2012";
+  nlohmann::json timing;
+
+  if (!options.quick) {
+    ctx.say("loading " + std::to_string(data.size()) + " trials");
+    const auto t = std::chrono::steady_clock::now();
+    std::vector<int> all(data.size());
+    for (int i = 0; i < data.size(); ++i) all[i] = i;
+    data.load(all, ctx.threads);
+    timing["load"] = experiments::seconds_since(t);
+  }
+
+  auto step = [&](const std::string& key, const std::string& title, auto&& fn) {
+    ctx.say(title);
+    const auto t = std::chrono::steady_clock::now();
+    nlohmann::json r = fn();
+    const double s = experiments::seconds_since(t);
+    timing[key] = s;
+    if (r.is_object() && r.contains("skipped")) ctx.say("  skipped: " + r["skipped"].get<std::string>());
+    std::ostringstream line;
+    line.precision(3);
+    line << "  done in " << s << " s";
+    ctx.say(line.str());
+    return r;
+  };
+
+  results["ratio"] = step("ratio", "[1/6] ratio of geodesic to straight-line length (paper 3.1, fig. 3)",
+                          [&] { return experiments::run_ratio(ctx); });
+  results["mds_two_persons"] = step("mds_two_persons", "[2/6] MDS of two persons' walks (paper 3.2, fig. 4a/b)",
+                                    [&] { return experiments::run_mds_two_persons(ctx); });
+  results["mds_first_component"] =
+      step("mds_first_component", "[3/6] MDS first-component share of every trial (paper 3.2, fig. 4c)",
+           [&] { return experiments::run_mds_first_component(ctx); });
+
+  // Experiments 3 and 4 share their trials and distance matrices.
+  auto walk_run = [&](const experiments::WalkRunSelection& sel, const std::string& suffix,
+                      const std::string& title) {
+    nlohmann::json cls, clu;
+    step("classification" + suffix, title, [&] {
+      if (!sel.skipped.empty()) {
+        cls = experiments::skipped(sel.skipped);
+        clu = cls;
+        return cls;
+      }
+      std::vector<int> rows = sel.walks, classes(sel.walks.size(), 0);
+      rows.insert(rows.end(), sel.runs.begin(), sel.runs.end());
+      classes.resize(rows.size(), 1);
+      const double fps = 12;
+      const experiments::FrameSet set = experiments::frame_set_at_fps(ctx, rows, classes, fps);
+      ctx.say("  " + std::to_string(set.frames()) + " frames of " + std::to_string(set.trials()) +
+              " trials at 12 Hz; matrices for " + std::to_string(ctx.compared_metrics().size()) + " measures");
+      const experiments::Matrices D = experiments::distance_matrices(ctx, set, ctx.compared_metrics());
+      cls = experiments::run_classification(ctx, set, D);
+      cls["fps"] = fps;
+      cls["skeleton"] = ctx.reference_asf;
+      ctx.say("  clustering " + std::to_string(sel.walks.size() * sel.runs.size()) + " (walk, run) pairs");
+      clu = experiments::run_clustering(ctx, set, D);
+      clu["fps"] = fps;
+      clu["skeleton"] = ctx.reference_asf;
+      if (!sel.subject.empty()) cls["subject"] = clu["subject"] = sel.subject;
+      return cls;
+    });
+    return std::make_pair(cls, clu);
+  };
+  const int k = options.quick ? 4 : 10;
+  {
+    auto [cls, clu] = walk_run(experiments::select_walk_run(data.manifest(), options.seed, k, k), "",
+                               "[4/6] walk/run classification and clustering (paper 3.3, 3.4)");
+    results["classification"] = cls;
+    results["clustering"] = clu;
+  }
+  {
+    auto [cls, clu] =
+        walk_run(experiments::select_one_person(data.manifest(), options.seed, options.quick ? 3 : 10, 2),
+                 "_one_person", "[5/6] control: walks and runs of one person (not in the paper)");
+    results["classification_one_person"] = cls;
+    results["clustering_one_person"] = clu;
+  }
+
+  results["mean_pose"] = step("mean_pose", "[6/6] mean pose of jumping jacks (paper fig. 1b)",
+                              [&] { return experiments::run_mean_pose(ctx); });
+
+  int loaded = 0;
+  long loaded_frames = 0;
+  for (int i = 0; i < data.size(); ++i)
+    if (data.loaded(i)) ++loaded, loaded_frames += data.motion(i).frames();
+  results["data"] = {{"dir", options.data_dir},
+                     {"trials", data.size()},
+                     {"frames", manifest_frames},
+                     {"loaded_trials", loaded},
+                     {"loaded_frames", loaded_frames},
+                     {"reference_skeleton", ctx.reference_asf},
+                     {"warnings", data.warnings()}};
+
+  if (options.figures) {
+    ctx.say("figures");
+    const auto t = std::chrono::steady_clock::now();
+    results["figures"] = experiments::make_figures(ctx, out);
+    timing["figures"] = experiments::seconds_since(t);
+    if (results["figures"]["status"] != "ok")
+      ctx.say("  figures " + results["figures"]["status"].get<std::string>() + ": " +
+              results["figures"].value("reason", std::string()));
+  } else {
+    results["figures"] = {{"status", "disabled"}, {"files", nlohmann::json::array()}};
+  }
+  results["timing"] = timing;
+  results["seconds"] = experiments::seconds_since(start);
+
+  write_file_atomic(out + "/report.md", experiments::format_report(results));
+  write_file_atomic(out + "/results.json", results.dump(2) + "\n");
+  std::ostringstream line;
+  line.precision(3);
+  line << "wrote " << out << "/results.json and report.md in " << results["seconds"].get<double>() << " s";
+  ctx.say(line.str());
+  return results;
+}
+
+}  // namespace posegeo

@@ -1,0 +1,106 @@
+"""posegeo: spatial measures between human poses.
+
+After Hauberg & Pedersen, "Spatial measures between human poses" (AMDO 2012):
+forward kinematics F(θ) of an ASF skeleton, its Jacobian and metric tensor, the
+pose measures (angle, position, spheres, geodesic-approx, geodesic), fast
+distance matrices, and the tools of the paper's experiments (classical MDS,
+1-NN, medoid-shift, silhouette, Mann–Whitney U).
+
+Poses θ are float64 numpy arrays in radians (CMU: 56 numbers); positions are in
+the ASF length unit. Errors in files raise :class:`FormatError` (``str`` is
+``"FILE:LINE: message"``, as the ``posegeo`` command prints it); bad arguments
+raise ValueError.
+
+Quick start::
+
+    import posegeo
+    data = posegeo.find_data_dir()
+    skel = posegeo.load_asf(f"{data}/subjects/16/16.asf")
+    walk = posegeo.load_amc(f"{data}/subjects/16/16_35.amc.gz", skel)
+    D = posegeo.pairwise(skel, walk.theta[::10])   # 12 Hz, geodesic-approx
+    mds = posegeo.classical_mds(D, dims=2)
+"""
+
+from ._posegeo import (
+    BandwidthSearch,
+    BvhMotion,
+    FormatError,
+    MannWhitneyResult,
+    MdsResult,
+    Motion,
+    Skeleton,
+    __version__,
+    bandwidth_for_clusters,
+    classical_mds,
+    cluster_accuracy,
+    cross,
+    curve_energy,
+    curve_length,
+    distance,
+    distances,
+    find_data_dir,
+    first_component_share,
+    geodesic,
+    load_amc,
+    load_asf,
+    load_bvh,
+    mann_whitney_u,
+    medoid_shift,
+    metrics,
+    nearest_neighbours,
+    pairwise,
+    parse_amc,
+    parse_asf,
+    parse_bvh,
+    read_manifest,
+    read_npy,
+    retarget,
+    silhouette_score,
+    straight_line,
+    to_bvh,
+    write_amc,
+    write_bvh,
+    write_npy,
+)
+
+__all__ = [
+    "BandwidthSearch",
+    "BvhMotion",
+    "FormatError",
+    "MannWhitneyResult",
+    "MdsResult",
+    "Motion",
+    "Skeleton",
+    "__version__",
+    "bandwidth_for_clusters",
+    "classical_mds",
+    "cluster_accuracy",
+    "cross",
+    "curve_energy",
+    "curve_length",
+    "distance",
+    "distances",
+    "find_data_dir",
+    "first_component_share",
+    "geodesic",
+    "load_amc",
+    "load_asf",
+    "load_bvh",
+    "mann_whitney_u",
+    "medoid_shift",
+    "metrics",
+    "nearest_neighbours",
+    "pairwise",
+    "parse_amc",
+    "parse_asf",
+    "parse_bvh",
+    "read_manifest",
+    "read_npy",
+    "retarget",
+    "silhouette_score",
+    "straight_line",
+    "to_bvh",
+    "write_amc",
+    "write_bvh",
+    "write_npy",
+]

@@ -1,0 +1,228 @@
+"""Measures, geodesics and distance matrices against numpy and the command line."""
+
+import threading
+
+import numpy as np
+import pytest
+
+import posegeo
+from conftest import cli_json, run_cli, two_bone_fk
+
+
+def numpy_spheres(theta_a, theta_b, lengths):
+    ua, ub = two_bone_fk(theta_a)[1], two_bone_fk(theta_b)[1]
+    ang = np.arctan2(np.linalg.norm(np.cross(ua, ub), axis=1), np.sum(ua * ub, axis=1))
+    return np.sqrt(np.sum((lengths * ang) ** 2))
+
+
+def numpy_geodesic_approx(a, b, n):
+    pts = [two_bone_fk(a + (k / n) * (b - a))[0].ravel() for k in range(n + 1)]
+    return sum(np.linalg.norm(pts[k] - pts[k - 1]) for k in range(1, n + 1))
+
+
+def test_metric_names():
+    assert posegeo.metrics == ["angle", "position", "spheres", "geodesic-approx", "geodesic"]
+
+
+def test_measures_by_hand(two_bone, rng):
+    for _ in range(4):
+        a, b = rng.uniform(-1.5, 1.5, (2, two_bone.dofs))
+        d = lambda m, **kw: posegeo.distance(two_bone, a, b, metric=m, **kw)  # noqa: E731
+        assert d("angle") == pytest.approx(np.linalg.norm(a - b), rel=1e-14)
+        assert d("position") == pytest.approx(np.linalg.norm(two_bone_fk(a)[0] - two_bone_fk(b)[0]), rel=1e-12)
+        assert d("spheres") == pytest.approx(numpy_spheres(a, b, two_bone.lengths), rel=1e-12)
+        assert d("geodesic-approx") == pytest.approx(numpy_geodesic_approx(a, b, 10), rel=1e-12)
+        assert d("geodesic-approx", segments=3) == pytest.approx(numpy_geodesic_approx(a, b, 3), rel=1e-12)
+        assert posegeo.distance(two_bone, a, b) == d("geodesic-approx")  # the default
+        # The geodesic is never longer than... its own energy bound: E_geo ≤ E_line, L ≤ sqrt(N·E).
+        g = d("geodesic")
+        assert 0 < g <= np.sqrt(10 * posegeo.curve_energy(two_bone, posegeo.straight_line(a, b, 10))) + 1e-12
+    assert posegeo.distance(two_bone, a, a, metric="position") == 0
+
+
+def test_distances_dict(two_bone, rng):
+    a, b = rng.uniform(-1, 1, (2, two_bone.dofs))
+    all_ = posegeo.distances(two_bone, a, b)
+    assert list(all_) == posegeo.metrics
+    for m in posegeo.metrics:
+        assert all_[m] == posegeo.distance(two_bone, a, b, metric=m)
+    assert list(posegeo.distances(two_bone, a, b, "spheres,angle")) == ["spheres", "angle"]
+
+
+def test_argument_errors(two_bone):
+    z = np.zeros(two_bone.dofs)
+    with pytest.raises(ValueError, match="unknown metric 'nope'"):
+        posegeo.distance(two_bone, z, z, metric="nope")
+    with pytest.raises(ValueError, match="segments"):
+        posegeo.distance(two_bone, z, z, segments=0)
+    with pytest.raises(ValueError, match=r"b: expected an array of shape \(5,\), got shape \(4,\)"):
+        posegeo.distance(two_bone, z, np.zeros(4))
+    with pytest.raises(ValueError, match=r"thetas: expected an array of shape \(n, 5\), got shape \(5,\)"):
+        posegeo.pairwise(two_bone, z)
+    with pytest.raises(ValueError, match="threads"):
+        posegeo.pairwise(two_bone, np.zeros((2, 5)), threads=-1)
+    with pytest.raises(ValueError, match="NaN"):
+        posegeo.geodesic(two_bone, z, np.full(5, np.inf))
+
+
+def test_geodesic_curve_and_report(two_bone, rng):
+    a, b = rng.uniform(-1.5, 1.5, (2, two_bone.dofs))
+    curve, r = posegeo.geodesic(two_bone, a, b, segments=8)
+    assert curve.shape == (9, 5)
+    np.testing.assert_array_equal(curve[0], a)
+    np.testing.assert_array_equal(curve[-1], b)
+    for key in ["length", "line_length", "ratio", "energy", "iterations", "converged", "seconds", "status"]:
+        assert key in r
+    assert r["converged"] and r["status"] == "converged"
+    P = np.array([two_bone_fk(t)[0].ravel() for t in curve])
+    steps = np.diff(P, axis=0)
+    assert r["length"] == pytest.approx(np.linalg.norm(steps, axis=1).sum(), rel=1e-12)
+    assert r["energy"] == pytest.approx((steps**2).sum(), rel=1e-12)
+    assert r["line_length"] == pytest.approx(posegeo.distance(two_bone, a, b, segments=8), rel=1e-13)
+    assert r["energy"] <= r["line_energy"]
+    assert r["ratio"] == pytest.approx(r["length"] / r["line_length"], rel=1e-14)
+    assert r["length"] == posegeo.distance(two_bone, a, b, metric="geodesic", segments=8)
+    # Each interior point is where the energy is stationary: its gradient Jᵀ(2F_n − F_{n−1} − F_{n+1}) vanishes.
+    for n in range(1, 8):
+        grad = two_bone.jacobian(curve[n]).T @ (2 * P[n] - P[n - 1] - P[n + 1])
+        assert np.abs(grad).max() < 1e-6
+
+    line, r2 = posegeo.geodesic(two_bone, a, b, segments=8, line=True)
+    np.testing.assert_array_equal(line, posegeo.straight_line(a, b, 8))
+    assert r2["curve"] == "line" and r2["length"] == r["length"]
+
+
+def test_geodesic_limits(two_bone):
+    lo, hi = two_bone.lower_limits, two_bone.upper_limits
+    a = np.radians([80, 40, 25, -110, 15])
+    b = np.radians([-80, -40, -25, 0, -15])
+    curve, r = posegeo.geodesic(two_bone, a, b, limits=True)
+    box_lo = np.minimum(lo, np.minimum(a, b))
+    box_hi = np.maximum(hi, np.maximum(a, b))
+    assert np.all(curve >= box_lo - 1e-12) and np.all(curve <= box_hi + 1e-12)
+    assert r["energy"] <= r["line_energy"]
+
+
+def test_pairwise_and_cross(two_bone, rng):
+    T = rng.uniform(-1.5, 1.5, (9, two_bone.dofs))
+    for metric in ["angle", "position", "spheres", "geodesic-approx"]:
+        D = posegeo.pairwise(two_bone, T, metric=metric, segments=6)
+        assert D.shape == (9, 9) and D.flags.c_contiguous
+        np.testing.assert_array_equal(D, D.T)
+        np.testing.assert_array_equal(np.diag(D), 0)
+        for i in range(9):
+            for j in range(9):
+                if i != j:
+                    assert D[i, j] == pytest.approx(
+                        posegeo.distance(two_bone, T[i], T[j], metric=metric, segments=6), rel=1e-12, abs=1e-14)
+        np.testing.assert_array_equal(D, posegeo.pairwise(two_bone, T, metric=metric, segments=6, threads=1))
+        C = posegeo.cross(two_bone, T[:4], T[4:], metric=metric, segments=6)
+        assert C.shape == (4, 5)
+        np.testing.assert_allclose(C, D[:4, 4:], rtol=1e-12, atol=1e-14)
+
+
+def test_pairwise_geodesic(two_bone, rng):
+    T = rng.uniform(-1, 1, (4, two_bone.dofs))
+    D = posegeo.pairwise(two_bone, T, metric="geodesic", segments=5)
+    for i, j in [(0, 1), (2, 3), (1, 3)]:
+        assert D[i, j] == pytest.approx(posegeo.distance(two_bone, T[i], T[j], metric="geodesic", segments=5),
+                                        rel=1e-9)
+
+
+def test_pairwise_progress(two_bone, rng):
+    T = rng.uniform(-1, 1, (30, two_bone.dofs))
+    seen = []
+    D = posegeo.pairwise(two_bone, T, progress=lambda done, total: seen.append((done, total)))
+    np.testing.assert_array_equal(D, posegeo.pairwise(two_bone, T))
+    assert len({total for _, total in seen}) <= 1
+    assert all(0 <= done <= total for done, total in seen)
+
+    def boom(done, total):
+        raise RuntimeError("stop")
+
+    if seen:  # the library reports progress at all for this size
+        with pytest.raises(RuntimeError, match="stop"):
+            posegeo.pairwise(two_bone, T, progress=boom)
+
+
+def test_pairwise_from_threads(run16):
+    # The GIL is released: several Python threads at once get the same matrices.
+    s, T = run16.skeleton, run16.motion.theta[::10]
+    expected = posegeo.pairwise(s, T, threads=1)
+    results = [None] * 4
+
+    def work(k):
+        results[k] = posegeo.pairwise(s, T, threads=1)
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for r in results:
+        np.testing.assert_array_equal(r, expected)
+
+
+# ---- the command line ---------------------------------------------------------
+
+
+def test_distance_matches_cli(cli, run16):
+    m = run16.motion
+    j = cli_json(cli, "distance", "--asf", run16.asf, f"{run16.amc}@3", f"{run16.amc}@90")
+    assert j["segments"] == 10
+    ours = posegeo.distances(run16.skeleton, m.theta[3], m.theta[90])
+    assert set(j["distances"]) == set(ours)
+    for k, v in ours.items():
+        assert v == pytest.approx(j["distances"][k], rel=1e-12), k
+    _, r = posegeo.geodesic(run16.skeleton, m.theta[3], m.theta[90])
+    for k in ["length", "line_length", "ratio", "energy"]:
+        assert r[k] == pytest.approx(j["geodesic"][k], rel=1e-12), k
+    for k in ["iterations", "converged"]:
+        assert r[k] == j["geodesic"][k], k
+
+
+def test_distance_options_match_cli(cli, run16):
+    m = run16.motion
+    j = cli_json(cli, "distance", "--asf", run16.asf, f"{run16.amc}@0", f"{run16.amc}@50", "--metric",
+                 "geodesic-approx,geodesic", "--segments", "4", "--limits")
+    assert j["segments"] == 4
+    for k, v in j["distances"].items():
+        assert posegeo.distance(run16.skeleton, m.theta[0], m.theta[50], metric=k, segments=4,
+                                limits=True) == pytest.approx(v, rel=1e-12), k
+
+
+@pytest.mark.parametrize("metric", ["geodesic-approx", "angle", "spheres", "position"])
+def test_matrix_matches_cli(cli, run16, tmp_path, metric):
+    out = tmp_path / "D.npy"
+    j = cli_json(cli, "matrix", "--asf", run16.asf, run16.amc, "--metric", metric, "--frames", "0:120", "--fps",
+                 "12", "--out", out)
+    D_cli = np.load(out)
+    D = posegeo.pairwise(run16.skeleton, run16.motion.theta[0:120:10], metric=metric)
+    assert j["n"] == 12 and D_cli.shape == (12, 12)
+    np.testing.assert_array_equal(D, D_cli)  # the same bits
+
+
+def test_matrix_two_motions_matches_cli(cli, run16, run16b, tmp_path):
+    out = tmp_path / "D.npy"
+    cli_json(cli, "matrix", "--asf", run16.asf, run16.amc, run16b.amc, "--metric", "geodesic-approx", "--stride",
+             "20", "--segments", "5", "--threads", "2", "--out", out)
+    T = np.vstack([run16.motion.theta[::20], run16b.motion.theta[::20]])
+    np.testing.assert_array_equal(posegeo.pairwise(run16.skeleton, T, segments=5), np.load(out))
+
+
+@pytest.mark.parametrize("ext", ["amc", "bvh"])
+def test_geodesic_file_matches_cli(cli, run16, tmp_path, ext):
+    m = run16.motion
+    out = tmp_path / f"cli.{ext}"
+    j = cli_json(cli, "geodesic", "--asf", run16.asf, f"{run16.amc}@10", f"{run16.amc}@70", "--segments", "6",
+                 "--out", out)
+    curve, r = posegeo.geodesic(run16.skeleton, m.theta[10], m.theta[70], segments=6)
+    for k in ["length", "line_length", "ratio", "energy"]:
+        assert r[k] == pytest.approx(j[k], rel=1e-12), k
+    assert r["iterations"] == j["iterations"] and r["status"] == j["status"]
+    mine = tmp_path / f"mine.{ext}"
+    (posegeo.write_amc if ext == "amc" else posegeo.write_bvh)(mine, run16.skeleton, curve)
+    assert mine.read_bytes() == out.read_bytes()
+    if ext == "amc":
+        back = posegeo.load_amc(out, run16.skeleton)
+        np.testing.assert_allclose(back.theta, curve, rtol=1e-14, atol=1e-15)

@@ -1,0 +1,157 @@
+// The geodesic of conventions.md: argument checks, the straight line, the
+// trivial cases, the solver call and the guards on its result.
+#include "posegeo/geodesic.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "geodesic_solvers.hpp"
+#include "measure_checks.hpp"
+#include "posegeo/error.hpp"
+#include "posegeo/kinematics.hpp"
+
+namespace posegeo {
+namespace {
+
+bool fail(std::string* error, const std::string& why) {
+  if (error) *error = why;
+  return false;
+}
+
+// Length and energy of a curve, one forward kinematics per pose.
+void measure_curve(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& curve, double* length, double* energy) {
+  if (curve.cols() != s.dofs)
+    throw UsageError("curve has " + std::to_string(curve.cols()) + " angles per pose, the skeleton " +
+                     std::to_string(s.dofs) + " dofs");
+  Eigen::VectorXd prev(3 * s.joints()), next(3 * s.joints());
+  double l = 0, e = 0;
+  for (Eigen::Index n = 0; n < curve.rows(); ++n) {
+    forward_kinematics(s, curve.row(n).transpose(), next);
+    if (n > 0) {
+      const double sq = (prev - next).squaredNorm();
+      l += std::sqrt(sq);
+      e += sq;
+    }
+    prev.swap(next);
+  }
+  if (length) *length = l;
+  if (energy) *energy = e;
+}
+
+}  // namespace
+
+std::string_view geodesic_solver_name(GeodesicSolver solver) {
+  switch (solver) {
+    case GeodesicSolver::Ceres: return "ceres";
+    case GeodesicSolver::BlockTridiagonal: return "block-tridiagonal";
+  }
+  return "unknown";
+}
+
+GeodesicSolver parse_geodesic_solver(std::string_view name) {
+  for (GeodesicSolver s : {GeodesicSolver::Ceres, GeodesicSolver::BlockTridiagonal})
+    if (name == geodesic_solver_name(s)) return s;
+  throw UsageError("unknown geodesic solver '" + std::string(name) + "' (expected ceres or block-tridiagonal)");
+}
+
+bool GeodesicOptions::IsValid(std::string* error) const {
+  if (segments < 1 || segments > detail::kMaxSegments)
+    return fail(error, "segments must be between 1 and " + std::to_string(detail::kMaxSegments) + ", not " +
+                           std::to_string(segments));
+  if (max_iterations < 1) return fail(error, "max_iterations must be at least 1");
+  const std::pair<const char*, double> tolerances[] = {{"function_tolerance", function_tolerance},
+                                                       {"gradient_tolerance", gradient_tolerance},
+                                                       {"parameter_tolerance", parameter_tolerance}};
+  for (const auto& [name, value] : tolerances)
+    if (!(std::isfinite(value) && value >= 0)) return fail(error, std::string(name) + " must be finite and >= 0");
+  if (solver != GeodesicSolver::Ceres && solver != GeodesicSolver::BlockTridiagonal)
+    return fail(error, "unknown solver");
+  return true;
+}
+
+RowMatrixXd straight_line(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
+                          int segments) {
+  detail::check_segments(segments);
+  if (a.size() != b.size())
+    throw UsageError("poses have " + std::to_string(a.size()) + " and " + std::to_string(b.size()) + " angles");
+  RowMatrixXd curve(segments + 1, a.size());
+  Eigen::VectorXd theta(a.size());
+  for (int n = 0; n <= segments; ++n) {
+    detail::line_point(a, b, n, segments, theta);
+    curve.row(n) = theta.transpose();
+  }
+  return curve;
+}
+
+double curve_length(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& curve) {
+  double l = 0;
+  measure_curve(s, curve, &l, nullptr);
+  return l;
+}
+
+double curve_energy(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& curve) {
+  double e = 0;
+  measure_curve(s, curve, nullptr, &e);
+  return e;
+}
+
+Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
+                  const Eigen::Ref<const Eigen::VectorXd>& b, const GeodesicOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw UsageError("geodesic: " + why);
+  detail::check_pose(s, a, "pose a");
+  detail::check_pose(s, b, "pose b");
+  const int N = options.segments;
+
+  Geodesic g;
+  g.curve = straight_line(a, b, N);
+  GeodesicSummary& sum = g.summary;
+  measure_curve(s, g.curve, &sum.line_length, &sum.line_energy);
+  auto finish = [&](bool converged, std::string status, std::string message) {
+    sum.converged = converged;
+    sum.status = std::move(status);
+    sum.message = std::move(message);
+    sum.ratio = sum.line_length > 0 ? sum.length / sum.line_length : 1.0;
+    return std::move(g);
+  };
+  if (a == b) return finish(true, "identical_poses", "the end poses are identical: the curve is constant");
+  sum.length = sum.line_length;
+  sum.energy = sum.line_energy;
+  if (N == 1) return finish(true, "converged", "one segment has no interior pose to move");
+  if (sum.line_energy == 0)
+    return finish(true, "converged", "F is the same all along the straight line: nothing to minimise");
+
+  // The box of conventions.md, widened by the line itself so that rounding in
+  // a + (n/N)(b − a) never puts the start outside it.
+  Eigen::VectorXd lower, upper;
+  if (options.limits) {
+    lower = s.lower_limits().cwiseMin(g.curve.colwise().minCoeff().transpose());
+    upper = s.upper_limits().cwiseMax(g.curve.colwise().maxCoeff().transpose());
+  }
+  Eigen::VectorXd F0 = forward_kinematics(s, a), FN = forward_kinematics(s, b);
+  detail::GeodesicProblem problem{s,       g.curve, F0, FN, options.limits ? &lower : nullptr,
+                                  options.limits ? &upper : nullptr, options};
+  const auto start = std::chrono::steady_clock::now();
+  detail::GeodesicReport report = options.solver == GeodesicSolver::Ceres
+                                      ? detail::solve_geodesic_ceres(problem)
+                                      : detail::solve_geodesic_block_tridiagonal(problem);
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  sum.iterations = report.iterations;
+  sum.successful_steps = report.successful_steps;
+
+  // The ends are exactly a and b; the result never has more energy than the line.
+  g.curve.row(0) = a.transpose();
+  g.curve.row(N) = b.transpose();
+  double length = 0, energy = 0;
+  if (g.curve.allFinite()) measure_curve(s, g.curve, &length, &energy);
+  if (!g.curve.allFinite() || !(energy <= sum.line_energy)) {
+    g.curve = straight_line(a, b, N);
+    return finish(false, "failed",
+                  report.message + " (the solver's curve had more energy than the straight line, which is returned)");
+  }
+  sum.length = length;
+  sum.energy = energy;
+  return finish(report.converged, report.status, report.message);
+}
+
+}  // namespace posegeo

@@ -1,0 +1,65 @@
+// Eigen must not spread these small products over OpenMP threads (this layer is
+// built with -fopenmp): callers parallelise over pairs, and one thread per solve
+// keeps the bits independent of the thread count.
+#ifndef EIGEN_DONT_PARALLELIZE
+#define EIGEN_DONT_PARALLELIZE
+#endif
+#include "geodesic_curvature.hpp"
+
+namespace posegeo::detail {
+
+CurvatureTerm::CurvatureTerm(const Skeleton& s)
+    : s_(s), R_(s.num_bones()), P_(s.num_bones()), A_(s.num_bones()), W_(s.num_bones()), axes_(3, s.dofs) {
+  for (int b = 0; b < s.num_bones(); ++b) {
+    const Bone& B = s.bones[b];
+    for (int q = 0; q < static_cast<int>(B.dofs.size()); ++q) {
+      const int l = B.dof_offset + q;
+      for (int k = l; k < B.dof_offset + static_cast<int>(B.dofs.size()); ++k) pairs_.push_back(k), pairs_.push_back(l);
+      for (int a = B.parent; a >= 0; a = s.bones[a].parent)
+        for (std::size_t r = 0; r < s.bones[a].dofs.size(); ++r)
+          pairs_.push_back(s.bones[a].dof_offset + static_cast<int>(r)), pairs_.push_back(l);
+    }
+  }
+}
+
+void CurvatureTerm::compute(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::VectorXd>& F,
+                            const Eigen::Ref<const Eigen::VectorXd>& w, Eigen::Ref<Eigen::MatrixXd> S) {
+  const Skeleton& s = s_;
+  // World axes: with T = R_parent·C_b, ω of the last-listed dof is T·e, and each
+  // earlier one sees the later ones applied: ω_q = R_p·C·R_n⋯R_{q+1}·e_q.
+  for (int b : s.order) {
+    const Bone& B = s.bones[b];
+    Eigen::Matrix3d T = (B.parent < 0 ? Eigen::Matrix3d::Identity() : R_[B.parent]) * B.C;
+    for (int q = static_cast<int>(B.dofs.size()) - 1; q >= 0; --q) {
+      const int axis = static_cast<int>(B.dofs[q]);
+      axes_.col(B.dof_offset + q) = T.col(axis);
+      T = T * axis_rotation(B.dofs[q], theta[B.dof_offset + q]);
+    }
+    R_[b] = T * B.C.transpose();
+  }
+  // Subtree sums, children before parents.
+  for (int b = 0; b < s.num_bones(); ++b) {
+    const Eigen::Vector3d p = F.segment<3>(3 * (b + 1)), wj = w.segment<3>(3 * (b + 1));
+    P_[b] = p * wj.transpose();
+    W_[b] = wj;
+  }
+  for (auto it = s.order.rbegin(); it != s.order.rend(); ++it) {
+    const int b = *it, parent = s.bones[b].parent;
+    const Eigen::Vector3d o = F.segment<3>(3 * (parent + 1));
+    Eigen::Matrix3d M = P_[b] - o * W_[b].transpose();
+    A_[b] = M - M.trace() * Eigen::Matrix3d::Identity();
+    if (parent >= 0) {
+      P_[parent] += P_[b];
+      W_[parent] += W_[b];
+    }
+  }
+  S.setZero();
+  for (std::size_t i = 0; i < pairs_.size(); i += 2) {
+    const int k = pairs_[i], l = pairs_[i + 1];
+    const double v = axes_.col(k).dot(A_[s.dof_bone[l]] * axes_.col(l));
+    S(k, l) = v;
+    S(l, k) = v;
+  }
+}
+
+}  // namespace posegeo::detail

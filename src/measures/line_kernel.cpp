@@ -1,0 +1,355 @@
+// geodesic-approx matrices: the lane-parallel straight-line kernel (line_kernel.hpp).
+#include "line_kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "pairwise_kernels.hpp"
+#include "pairwise_simd.hpp"
+#include "pairwise_tiles.hpp"
+
+namespace posegeo::detail {
+
+using namespace simd;
+
+LinePlan make_line_plan(const Skeleton& s) {
+  LinePlan p;
+  p.dofs = s.dofs;
+  p.joints = s.joints();
+  p.fixed_pos.assign(3 * static_cast<std::size_t>(p.joints), 0.0);
+  const int n = s.num_bones();
+  std::vector<int> slot_of(n, -1);
+  std::vector<bool> moving(n, false);
+  for (int i = 0; i < n; ++i) {
+    const int b = s.order[i];
+    const Bone& B = s.bones[b];
+    const int parent = B.parent;
+    const bool leaf = s.subtree_end[i] == i + 1;
+    const Eigen::Vector3d offset = B.length * B.local_direction;
+    moving[b] = !B.fixed_parent || !B.dofs.empty();
+    if (!moving[b]) {
+      // Constant: p_b = p_parent + C_b·offset (Q_b = C_b), evaluated once here.
+      const double* P0 = &p.fixed_pos[3 * (parent + 1)];
+      for (int r = 0; r < 3; ++r)
+        p.fixed_pos[3 * (b + 1) + r] = P0[r] + (B.C.row(r).dot(offset));
+      continue;
+    }
+    LineStep st;
+    st.leaf = leaf;
+    st.parent_fixed = B.fixed_parent;
+    st.K_identity = B.K_identity;
+    st.ndof = static_cast<int>(B.dofs.size());
+    for (int k = 0; k < st.ndof; ++k) st.axis[k] = B.dofs[k];
+    st.dof0 = B.dof_offset;
+    st.joint = b + 1;
+    st.parent_joint = parent + 1;
+    st.parent_slot = parent >= 0 ? slot_of[parent] : -1;
+    for (int e = 0; e < 9; ++e) {
+      st.C[e] = B.C.data()[e];
+      st.K[e] = B.K.data()[e];
+    }
+    const Eigen::Vector3d offset_K = B.K * offset;
+    for (int r = 0; r < 3; ++r) {
+      st.offset[r] = offset[r];
+      st.offset_K[r] = offset_K[r];
+    }
+    if (!leaf) {
+      if (B.fixed_parent) {
+        st.frame = LineStep::Frame::kFixed;
+      } else if (B.K_identity) {
+        st.frame = st.ndof == 0 ? LineStep::Frame::kAlias : LineStep::Frame::kCopy;
+      } else {
+        st.frame = LineStep::Frame::kMulK;
+      }
+      st.slot = st.frame == LineStep::Frame::kAlias ? st.parent_slot : p.slots++;
+      slot_of[b] = st.slot;
+    }
+    p.steps.push_back(st);
+    p.moving.push_back(b + 1);
+  }
+  return p;
+}
+
+LineFlops line_flops(const LinePlan& p) {
+  LineFlops f;
+  const double fma = 2, op = 1;
+  f.point = p.dofs * (2 * op + 2 * fma);  // recurrence
+  for (const LineStep& st : p.steps) {
+    if (!st.leaf) {
+      if (st.frame == LineStep::Frame::kMulK) f.point += 9 * (op + 2 * fma);
+      f.point += st.ndof * 6 * (op + fma);  // two columns, three rows, mul + FMA each
+      f.point += 3 * 3 * fma;               // p = p_parent + Q·offset
+    } else {
+      f.point += st.ndof * 2 * (op + fma);  // one vector, mul + FMA per component
+      if (!st.parent_fixed && !st.K_identity && st.ndof > 0) f.point += 3 * (op + 2 * fma);
+      f.point += 3 * 3 * fma;
+    }
+    f.point += 3 * (op + fma);  // segment: difference, squared sum
+  }
+  f.point += 2 * op + op;       // x + y + z, √, running sum
+  // Per dof: end − start, ÷N, sincos (reduction 4 FMA + 2 ops, kernels 12 FMA + 8 ops).
+  f.setup = p.dofs * (2 * op + 4 * fma + 2 * op + 12 * fma + 8 * op);
+  f.last = p.moving.size() * 3 * (op + fma) + 3 * op;
+  return f;
+}
+
+namespace {
+
+// Q ← Q·R_a(θ): with (i, j) the two axes after a, q_i' = c·q_i + s·q_j, q_j' = c·q_j − s·q_i.
+template <int I, int J>
+POSEGEO_INLINE void rotate_columns(vd* __restrict Q, vd c, vd s) {
+  for (int r = 0; r < 3; ++r) {
+    const vd a = Q[3 * I + r], b = Q[3 * J + r];
+    Q[3 * I + r] = c * a + s * b;
+    Q[3 * J + r] = c * b - s * a;
+  }
+}
+
+POSEGEO_INLINE void rotate_columns(vd* Q, Axis axis, vd c, vd s) {
+  switch (axis) {
+    case Axis::X: rotate_columns<1, 2>(Q, c, s); break;
+    case Axis::Y: rotate_columns<2, 0>(Q, c, s); break;
+    case Axis::Z: rotate_columns<0, 1>(Q, c, s); break;
+  }
+}
+
+// v ← R_a(θ)·v: v_i' = c·v_i − s·v_j, v_j' = s·v_i + c·v_j.
+template <int I, int J>
+POSEGEO_INLINE void rotate_vector(vd* v, vd c, vd s) {
+  const vd a = v[I], b = v[J];
+  v[I] = c * a - s * b;
+  v[J] = s * a + c * b;
+}
+
+POSEGEO_INLINE void rotate_vector(vd* v, Axis axis, vd c, vd s) {
+  switch (axis) {
+    case Axis::X: rotate_vector<1, 2>(v, c, s); break;
+    case Axis::Y: rotate_vector<2, 0>(v, c, s); break;
+    case Axis::Z: rotate_vector<0, 1>(v, c, s); break;
+  }
+}
+
+// One forward-kinematics pass over the lanes. cs: [dof][cos, sin]; frames:
+// [slot][3×3 column-major]; pos: [joint][xyz] (constant joints already set).
+// Returns Σ over the moving joints of ‖pos − prev‖² per lane. One copy of this
+// code computes every F (ends and interior points), so equal poses give equal bits.
+[[gnu::noinline]] vd fk_pass(const LinePlan& p, const vd* __restrict cs, vd* __restrict frames,
+                             vd* __restrict pos, const vd* __restrict prev) {
+  vd sx = splat(0.0), sy = splat(0.0), sz = splat(0.0);
+  for (const LineStep& st : p.steps) {
+    const vd* P0 = pos + 3 * st.parent_joint;
+    vd* P = pos + 3 * st.joint;
+    const vd* t = cs + 2 * st.dof0;
+    vd p0, p1, p2;
+    if (!st.leaf) {
+      vd* Q = frames + 9 * st.slot;
+      const vd* Qp = frames + 9 * st.parent_slot;
+      switch (st.frame) {
+        case LineStep::Frame::kAlias: break;
+        case LineStep::Frame::kFixed:
+          for (int e = 0; e < 9; ++e) Q[e] = splat(st.C[e]);
+          break;
+        case LineStep::Frame::kCopy:
+          for (int e = 0; e < 9; ++e) Q[e] = Qp[e];
+          break;
+        case LineStep::Frame::kMulK:
+          for (int col = 0; col < 3; ++col)
+            for (int r = 0; r < 3; ++r)
+              Q[3 * col + r] = Qp[6 + r] * st.K[3 * col + 2] + (Qp[3 + r] * st.K[3 * col + 1] + Qp[r] * st.K[3 * col]);
+          break;
+      }
+      for (int k = st.ndof - 1; k >= 0; --k) rotate_columns(Q, st.axis[k], t[2 * k], t[2 * k + 1]);
+      p0 = Q[6] * st.offset[2] + (Q[3] * st.offset[1] + (Q[0] * st.offset[0] + P0[0]));
+      p1 = Q[7] * st.offset[2] + (Q[4] * st.offset[1] + (Q[1] * st.offset[0] + P0[1]));
+      p2 = Q[8] * st.offset[2] + (Q[5] * st.offset[1] + (Q[2] * st.offset[0] + P0[2]));
+    } else {
+      // Leaf: p = p_parent + Q_parent·K·(R_n·…·R_1·offset).
+      const double* o = st.ndof == 0 ? st.offset_K : st.offset;
+      vd v[3] = {splat(o[0]), splat(o[1]), splat(o[2])};
+      for (int k = 0; k < st.ndof; ++k) rotate_vector(v, st.axis[k], t[2 * k], t[2 * k + 1]);
+      if (st.parent_fixed) {
+        const double* C = st.C;
+        p0 = C[6] * v[2] + (C[3] * v[1] + (C[0] * v[0] + P0[0]));
+        p1 = C[7] * v[2] + (C[4] * v[1] + (C[1] * v[0] + P0[1]));
+        p2 = C[8] * v[2] + (C[5] * v[1] + (C[2] * v[0] + P0[2]));
+      } else {
+        if (!st.K_identity && st.ndof > 0) {
+          const double* K = st.K;
+          const vd u0 = K[6] * v[2] + (K[3] * v[1] + K[0] * v[0]);
+          const vd u1 = K[7] * v[2] + (K[4] * v[1] + K[1] * v[0]);
+          const vd u2 = K[8] * v[2] + (K[5] * v[1] + K[2] * v[0]);
+          v[0] = u0, v[1] = u1, v[2] = u2;
+        }
+        const vd* Qp = frames + 9 * st.parent_slot;
+        p0 = Qp[6] * v[2] + (Qp[3] * v[1] + (Qp[0] * v[0] + P0[0]));
+        p1 = Qp[7] * v[2] + (Qp[4] * v[1] + (Qp[1] * v[0] + P0[1]));
+        p2 = Qp[8] * v[2] + (Qp[5] * v[1] + (Qp[2] * v[0] + P0[2]));
+      }
+    }
+    P[0] = p0, P[1] = p1, P[2] = p2;
+    const vd* Pp = prev + 3 * st.joint;
+    const vd dx = p0 - Pp[0], dy = p1 - Pp[1], dz = p2 - Pp[2];
+    sx = dx * dx + sx;
+    sy = dy * dy + sy;
+    sz = dz * dz + sz;
+  }
+  return sz + (sy + sx);
+}
+
+constexpr int kAnchor = 16;  // interior points between fresh sincos evaluations
+
+// Per-pose tables of one pose set, in both layouts: transposed [item][pose]
+// (padded, for lanes) and row-major [pose][item] (for the broadcast pose).
+struct PoseTables {
+  std::ptrdiff_t poses = 0, ld = 0;
+  int dofs = 0, fdims = 0;
+  std::vector<double> th_t, cs_t;  // [dof][pose], [dof][cos, sin][pose]
+  std::vector<double> f_t;          // [3·moving][pose]
+  std::vector<double> cs_r, f_r;    // [pose][dof][cos, sin], [pose][3·moving]
+  const RowMatrixXd* theta = nullptr;
+};
+
+struct Work {
+  std::vector<vd> cs, d, th0, dth, frames, pos[2];
+  explicit Work(const LinePlan& p) {
+    cs.resize(2 * p.dofs);
+    d.resize(2 * p.dofs);
+    th0.resize(p.dofs);
+    dth.resize(p.dofs);
+    frames.resize(9 * std::max(1, p.slots));
+    for (auto& b : pos) {
+      b.resize(3 * p.joints);
+      for (int e = 0; e < 3 * p.joints; ++e) b[e] = splat(p.fixed_pos[e]);
+    }
+  }
+};
+
+PoseTables make_tables(const LinePlan& p, const RowMatrixXd& theta, Work& w) {
+  PoseTables t;
+  t.theta = &theta;
+  t.poses = theta.rows();
+  t.ld = round_up(std::max<std::ptrdiff_t>(t.poses, 1), W);
+  t.dofs = p.dofs;
+  t.fdims = 3 * static_cast<int>(p.moving.size());
+  t.th_t.resize(t.dofs * t.ld);
+  t.cs_t.resize(2 * t.dofs * t.ld);
+  t.f_t.resize(t.fdims * t.ld);
+  t.cs_r.resize(2 * t.dofs * t.poses);
+  t.f_r.resize(t.fdims * t.poses);
+  for (std::ptrdiff_t g = 0; g < t.ld; g += W) {
+    // Lanes past the end repeat the last pose.
+    for (int k = 0; k < t.dofs; ++k) {
+      vd x;
+      for (int l = 0; l < W; ++l) x[l] = theta(std::min<std::ptrdiff_t>(g + l, t.poses - 1), k);
+      vd s, c;
+      vsincos(x, s, c);
+      store(&t.th_t[k * t.ld + g], x);
+      store(&t.cs_t[(2 * k) * t.ld + g], c);
+      store(&t.cs_t[(2 * k + 1) * t.ld + g], s);
+      w.cs[2 * k] = c;
+      w.cs[2 * k + 1] = s;
+    }
+    fk_pass(p, w.cs.data(), w.frames.data(), w.pos[0].data(), w.pos[1].data());
+    for (std::size_t m = 0; m < p.moving.size(); ++m)
+      for (int e = 0; e < 3; ++e) store(&t.f_t[(3 * m + e) * t.ld + g], w.pos[0][3 * p.moving[m] + e]);
+  }
+  for (std::ptrdiff_t i = 0; i < t.poses; ++i) {
+    for (int k = 0; k < 2 * t.dofs; ++k) t.cs_r[i * 2 * t.dofs + k] = t.cs_t[k * t.ld + i];
+    for (int k = 0; k < t.fdims; ++k) t.f_r[i * t.fdims + k] = t.f_t[k * t.ld + i];
+  }
+  return t;
+}
+
+// Lengths of the lines between lane poses rb… (table L) and pose c (table B).
+vd line_group(const LinePlan& p, Work& w, const PoseTables& L, std::ptrdiff_t rb, const PoseTables& B,
+              std::ptrdiff_t c, int N) {
+  const int D = p.dofs;
+  // Each lane's line starts at the lexicographically smaller pose (m: at c).
+  vi m;
+  const double* thc = B.theta->data() + c * B.theta->outerStride();
+  for (int l = 0; l < W; ++l) {
+    const std::ptrdiff_t r = std::min<std::ptrdiff_t>(rb + l, L.poses - 1);
+    m[l] = lex_less(thc, L.theta->data() + r * L.theta->outerStride(), D) ? -1 : 0;
+  }
+  const double* csc = &B.cs_r[c * 2 * D];
+  for (int k = 0; k < D; ++k) {
+    const vd tr = load(&L.th_t[k * L.ld + rb]), tc = splat(thc[k]);
+    const vd t0 = select(m, tc, tr), t1 = select(m, tr, tc);
+    const vd dt = t1 - t0;
+    w.th0[k] = t0;
+    w.dth[k] = dt;
+    vd s, co;
+    vsincos(dt / static_cast<double>(N), s, co);
+    w.d[2 * k] = co;
+    w.d[2 * k + 1] = s;
+    w.cs[2 * k] = select(m, splat(csc[2 * k]), load(&L.cs_t[(2 * k) * L.ld + rb]));
+    w.cs[2 * k + 1] = select(m, splat(csc[2 * k + 1]), load(&L.cs_t[(2 * k + 1) * L.ld + rb]));
+  }
+  const double* fc = &B.f_r[c * B.fdims];
+  vd* prev = w.pos[0].data();
+  vd* cur = w.pos[1].data();
+  for (std::size_t j = 0; j < p.moving.size(); ++j)
+    for (int e = 0; e < 3; ++e)
+      prev[3 * p.moving[j] + e] = select(m, splat(fc[3 * j + e]), load(&L.f_t[(3 * j + e) * L.ld + rb]));
+
+  vd total = splat(0.0);
+  for (int n = 1; n < N; ++n) {
+    if (n % kAnchor == 0) {
+      const double f = static_cast<double>(n) / static_cast<double>(N);
+      for (int k = 0; k < D; ++k) vsincos(w.th0[k] + f * w.dth[k], w.cs[2 * k + 1], w.cs[2 * k]);
+    } else {
+      for (int k = 0; k < D; ++k) {
+        const vd c0 = w.cs[2 * k], s0 = w.cs[2 * k + 1], cd = w.d[2 * k], sd = w.d[2 * k + 1];
+        w.cs[2 * k] = c0 * cd - s0 * sd;
+        w.cs[2 * k + 1] = s0 * cd + c0 * sd;
+      }
+    }
+    total += vsqrt(fk_pass(p, w.cs.data(), w.frames.data(), cur, prev));
+    std::swap(prev, cur);
+  }
+  vd sx = splat(0.0), sy = splat(0.0), sz = splat(0.0);
+  for (std::size_t j = 0; j < p.moving.size(); ++j) {
+    const vd* P = prev + 3 * p.moving[j];
+    const vd e0 = select(m, load(&L.f_t[(3 * j) * L.ld + rb]), splat(fc[3 * j])) - P[0];
+    const vd e1 = select(m, load(&L.f_t[(3 * j + 1) * L.ld + rb]), splat(fc[3 * j + 1])) - P[1];
+    const vd e2 = select(m, load(&L.f_t[(3 * j + 2) * L.ld + rb]), splat(fc[3 * j + 2])) - P[2];
+    sx = e0 * e0 + sx;
+    sy = e1 * e1 + sy;
+    sz = e2 * e2 + sz;
+  }
+  total += vsqrt(sz + (sy + sx));
+  return total;
+}
+
+}  // namespace
+
+void line_distances(const Skeleton& s, const RowMatrixXd& a, const RowMatrixXd* b, int segments,
+                    const KernelRun& run) {
+  const Shape sh{a.rows(), b ? b->rows() : a.rows(), b == nullptr, run.out};
+  if (sh.rows == 0 || sh.cols == 0) return;
+  const LinePlan plan = make_line_plan(s);
+  Work w0(plan);
+  const PoseTables ta = make_tables(plan, a, w0);
+  const PoseTables tb = b ? make_tables(plan, *b, w0) : PoseTables();
+  const PoseTables& tc = b ? tb : ta;
+
+  zero_diagonal(sh);
+  // Tasks: output columns, the longest first (symmetric: column c has c pairs).
+  const std::size_t tasks = static_cast<std::size_t>(sh.cols);
+  run_tasks(
+      tasks, total_pairs(sh), run.threads, run.progress, [&] { return Work(plan); },
+      [&](std::size_t task, Work& w) {
+        const std::ptrdiff_t c = sh.symmetric ? sh.cols - 1 - static_cast<std::ptrdiff_t>(task)
+                                              : static_cast<std::ptrdiff_t>(task);
+        const std::ptrdiff_t r_end = sh.symmetric ? c : sh.rows;
+        std::size_t pairs = 0;
+        for (std::ptrdiff_t rb = 0; rb < r_end; rb += W) {
+          const vd val[1] = {line_group(plan, w, ta, rb, tc, c, segments)};
+          pairs += store_lanes<1>(sh, rb, c, val);
+        }
+        return pairs;
+      });
+}
+
+}  // namespace posegeo::detail

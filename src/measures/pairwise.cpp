@@ -1,0 +1,100 @@
+// Distance matrices (pairwise.hpp): argument checks, then one kernel per measure
+// (pairwise_kernels.hpp).
+#include "posegeo/pairwise.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "measure_checks.hpp"
+#include "pairwise_kernels.hpp"
+#include "posegeo/error.hpp"
+#include "posegeo/kinematics.hpp"
+
+namespace posegeo {
+namespace {
+
+void check_poses(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas, const char* what) {
+  if (thetas.cols() != s.dofs)
+    throw UsageError(std::string(what) + " have " + std::to_string(thetas.cols()) + " angles per pose, the skeleton " +
+                     std::to_string(s.dofs) + " dofs");
+  for (Eigen::Index i = 0; i < thetas.rows(); ++i)
+    if (!thetas.row(i).allFinite())
+      throw UsageError(std::string(what) + ": pose " + std::to_string(i) + " has a non-finite angle");
+}
+
+void check_options(const PairwiseOptions& o) {
+  if (o.threads < 0) throw UsageError("threads must be ≥ 0 (0 = all cores), not " + std::to_string(o.threads));
+  if (o.metric == Metric::GeodesicApprox || o.metric == Metric::Geodesic) detail::check_segments(o.segments);
+}
+
+void check_out(const Eigen::Ref<Eigen::MatrixXd>& out, Eigen::Index rows, Eigen::Index cols) {
+  if (out.rows() != rows || out.cols() != cols)
+    throw UsageError("the output matrix is " + std::to_string(out.rows()) + " × " + std::to_string(out.cols()) +
+                     ", expected " + std::to_string(rows) + " × " + std::to_string(cols));
+}
+
+RowMatrixXd positions(const Skeleton& s, const RowMatrixXd& thetas) {
+  RowMatrixXd F(thetas.rows(), 3 * s.joints());
+  forward_kinematics_batch(s, thetas, F);
+  return F;
+}
+
+// b == nullptr: the symmetric matrix over a.
+void compute(const Skeleton& s, const RowMatrixXd& a, const RowMatrixXd* b, Eigen::Ref<Eigen::MatrixXd> out,
+             const PairwiseOptions& o) {
+  detail::KernelRun run;
+  run.out = {out.data(), out.outerStride()};
+  run.threads = detail::resolve_threads(o.threads);
+  run.progress = o.progress;
+  switch (o.metric) {
+    case Metric::Angle: detail::euclidean_distances(a, b, run); return;
+    case Metric::Position: {
+      const RowMatrixXd Fa = positions(s, a);
+      if (!b) return detail::euclidean_distances(Fa, nullptr, run);
+      const RowMatrixXd Fb = positions(s, *b);
+      return detail::euclidean_distances(Fa, &Fb, run);
+    }
+    case Metric::Spheres: detail::spheres_distances(s, a, b, run); return;
+    case Metric::GeodesicApprox: detail::line_distances(s, a, b, o.segments, run); return;
+    case Metric::Geodesic: detail::geodesic_distances(s, a, b, o.segments, o.limits, run); return;
+  }
+  throw UsageError("unknown metric");
+}
+
+}  // namespace
+
+void pairwise_distances_into(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas,
+                             Eigen::Ref<Eigen::MatrixXd> out, const PairwiseOptions& options) {
+  check_options(options);
+  check_poses(s, thetas, "poses");
+  check_out(out, thetas.rows(), thetas.rows());
+  const RowMatrixXd a = thetas;
+  compute(s, a, nullptr, out, options);
+}
+
+void cross_distances_into(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& a,
+                          const Eigen::Ref<const RowMatrixXd>& b, Eigen::Ref<Eigen::MatrixXd> out,
+                          const PairwiseOptions& options) {
+  check_options(options);
+  check_poses(s, a, "poses a");
+  check_poses(s, b, "poses b");
+  check_out(out, a.rows(), b.rows());
+  const RowMatrixXd ra = a, rb = b;
+  compute(s, ra, &rb, out, options);
+}
+
+Eigen::MatrixXd pairwise_distances(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas,
+                                   const PairwiseOptions& options) {
+  Eigen::MatrixXd out(thetas.rows(), thetas.rows());
+  pairwise_distances_into(s, thetas, out, options);
+  return out;
+}
+
+Eigen::MatrixXd cross_distances(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& a,
+                                const Eigen::Ref<const RowMatrixXd>& b, const PairwiseOptions& options) {
+  Eigen::MatrixXd out(a.rows(), b.rows());
+  cross_distances_into(s, a, b, out, options);
+  return out;
+}
+
+}  // namespace posegeo

@@ -1,0 +1,43 @@
+#pragma once
+// The distance-matrix kernels behind pairwise.hpp (private to src/measures).
+//
+// Each fills out(r, c) = d(a_r, b_c) for the rows of `a` (output rows) and of
+// `b` (output columns), or, when b is null, the symmetric matrix over the rows
+// of `a`: the pairs r < c are computed once and mirrored, the diagonal is 0.
+// Inputs are checked by the caller (pairwise.cpp).
+#include "pairwise_parallel.hpp"
+#include "posegeo/motion.hpp"
+#include "posegeo/skeleton.hpp"
+
+namespace posegeo::detail {
+
+struct KernelRun {
+  OutView out;
+  int threads = 1;
+  Progress progress;
+};
+
+// ‖x − y‖₂ between rows (angle: θ rows; position: F rows), direct differences.
+void euclidean_distances(const RowMatrixXd& a, const RowMatrixXd* b, const KernelRun& run);
+
+// spheres: rows are poses θ.
+void spheres_distances(const Skeleton& s, const RowMatrixXd& a, const RowMatrixXd* b, const KernelRun& run);
+
+// geodesic-approx with N segments: rows are poses θ.
+void line_distances(const Skeleton& s, const RowMatrixXd& a, const RowMatrixXd* b, int segments,
+                    const KernelRun& run);
+
+// geodesic (geodesic.hpp) per pair.
+void geodesic_distances(const Skeleton& s, const RowMatrixXd& a, const RowMatrixXd* b, int segments,
+                        bool limits, const KernelRun& run);
+
+// The pose a pair's line starts from: the lexicographically smaller θ, so a
+// pair's value does not depend on its order (exact symmetry, and cross equals
+// pairwise bit for bit).
+inline bool lex_less(const double* x, const double* y, int n) {
+  for (int k = 0; k < n; ++k)
+    if (x[k] != y[k]) return x[k] < y[k];
+  return false;
+}
+
+}  // namespace posegeo::detail

@@ -1,0 +1,160 @@
+#pragma once
+// Eight float64 lanes for the pairwise kernels (private to src/measures).
+//
+// GCC/Clang vector extensions: portable C++ (no intrinsics), lowered to one
+// AVX-512 register with -march=native here, to two AVX2 or four SSE2 registers
+// elsewhere. Every operation is lane-wise, so a lane's result never depends on
+// what the other lanes hold: a pair's distance is the same bits whichever lane,
+// group or thread computes it. a·b + c is written as such; the compiler fuses it
+// where the target has FMA (GCC's default -ffp-contract=fast for C++).
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#if defined(__AVX512F__) || defined(__AVX__) || defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
+namespace posegeo::detail::simd {
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"  // 64-byte vectors without AVX-512: ABI note only
+#endif
+
+inline constexpr int W = 8;  // lanes
+typedef double vd __attribute__((vector_size(8 * W)));
+typedef std::int64_t vi __attribute__((vector_size(8 * W)));  // masks: all ones / zeros per lane
+
+#define POSEGEO_INLINE [[gnu::always_inline]] inline
+
+POSEGEO_INLINE vd splat(double x) { return vd{} + x; }
+POSEGEO_INLINE vd load(const double* p) {
+  vd v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+POSEGEO_INLINE void store(double* p, vd v) { std::memcpy(p, &v, sizeof v); }
+POSEGEO_INLINE vd select(vi mask, vd yes, vd no) {
+  return reinterpret_cast<vd>((reinterpret_cast<vi>(yes) & mask) | (reinterpret_cast<vi>(no) & ~mask));
+}
+
+// √x per lane (x ≥ 0). The generic loop keeps errno handling and stays scalar,
+// hence the x86 forms.
+POSEGEO_INLINE vd vsqrt(vd x) {
+#if defined(__AVX512F__)
+  // (the masked form: GCC 12 warns about _mm512_sqrt_pd's undefined source)
+  const __m512d m = reinterpret_cast<__m512d>(x);
+  return reinterpret_cast<vd>(_mm512_mask_sqrt_pd(m, 0xFF, m));
+#elif defined(__AVX__) || defined(__SSE2__)
+#if defined(__AVX__)
+  using half = __m256d;
+  constexpr int parts = 2;
+#else
+  using half = __m128d;
+  constexpr int parts = 4;
+#endif
+  half h[parts];
+  std::memcpy(h, &x, sizeof x);
+  for (int k = 0; k < parts; ++k) {
+#if defined(__AVX__)
+    h[k] = _mm256_sqrt_pd(h[k]);
+#else
+    h[k] = _mm_sqrt_pd(h[k]);
+#endif
+  }
+  std::memcpy(&x, h, sizeof x);
+  return x;
+#else
+  vd r;
+  for (int l = 0; l < W; ++l) r[l] = std::sqrt(x[l]);
+  return r;
+#endif
+}
+
+inline constexpr double kMaxFastAngle = 1e5;  // beyond: std::sin/std::cos (see vsincos)
+
+// s = sin x, c = cos x per lane, < 1 ulp: Cody–Waite reduction by π/2 (three
+// parts of 33 bits, so n·part is exact for |n| < 2^20) and fdlibm's minimax
+// kernels on [−π/4, π/4]. Lanes with |x| > kMaxFastAngle (or not finite) go
+// through std::sin/std::cos.
+POSEGEO_INLINE void vsincos(vd x, vd& s_out, vd& c_out) {
+  constexpr double two_over_pi = 6.36619772367581382433e-01;
+  constexpr double pio2_1 = 1.57079632673412561417e+00;
+  constexpr double pio2_2 = 6.07710050630396597660e-11;
+  constexpr double pio2_3 = 2.02226624879595063154e-21;
+  constexpr double shifter = 0x1.8p52;
+  const vd t = x * two_over_pi + shifter;  // round(x·2/π) in the low mantissa bits
+  const vd n = t - shifter;
+  const vi q = reinterpret_cast<vi>(t);
+  const vd r = ((x - n * pio2_1) - n * pio2_2) - n * pio2_3;
+  const vd z = r * r;
+
+  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+  const vd ps = z * (z * (z * (z * S6 + S5) + S4) + S3) + S2;
+  const vd sr = (z * r) * (z * ps + S1) + r;
+
+  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+  const vd pc = z * (z * (z * (z * (z * (z * C6 + C5) + C4) + C3) + C2) + C1);
+  const vd hz = 0.5 * z;
+  const vd w = 1.0 - hz;
+  const vd cr = w + (((1.0 - w) - hz) + z * pc);
+
+  // sin x = (s, c, −s, −c)[q mod 4], cos x = (c, −s, −c, s)[q mod 4].
+  const vi odd = -(q & 1);
+  const vd s_sel = select(odd, cr, sr), c_sel = select(odd, sr, cr);
+  s_out = reinterpret_cast<vd>(reinterpret_cast<vi>(s_sel) ^ ((q & 2) << 62));
+  c_out = reinterpret_cast<vd>(reinterpret_cast<vi>(c_sel) ^ (((q + 1) & 2) << 62));
+
+  const vi big = reinterpret_cast<vi>(x) & INT64_MAX;  // |x| as bits; NaN compares above
+  constexpr std::int64_t max_bits = 0x40F86A0000000000;  // 1e5
+  static_assert(kMaxFastAngle == 1e5);
+  bool any = false;
+  for (int l = 0; l < W; ++l) any |= big[l] > max_bits;
+  if (any) [[unlikely]] {
+    for (int l = 0; l < W; ++l)
+      if (!(std::abs(x[l]) <= kMaxFastAngle)) {
+        s_out[l] = std::sin(x[l]);
+        c_out[l] = std::cos(x[l]);
+      }
+  }
+}
+
+// atan2(√y2, √x2) for y2, x2 ≥ 0, not both 0 (result in [0, π/2], ~1 ulp).
+// fdlibm's atan on [0, 1] (three of its ranges), the octant above π/4 by
+// π/2 − atan(x/y).
+POSEGEO_INLINE vd vatan2_sq(vd y2, vd x2) {
+  const vi upper = y2 > x2;
+  const vd t = vsqrt(select(upper, x2, y2) / select(upper, y2, x2));  // ∈ [0, 1]
+  // Ranges [0, 7/16), [7/16, 11/16), [11/16, 1]: atan t = hi + atan(x).
+  const vi mid = t >= 0.4375, high = t >= 0.6875;
+  const vd x = select(high, (t - 1.0) / (t + 1.0), select(mid, (2.0 * t - 1.0) / (2.0 + t), t));
+  constexpr double atan_half_hi = 4.63647609000806093515e-01, atan_half_lo = 2.26987774529616870924e-17;
+  constexpr double atan_one_hi = 7.85398163397448278999e-01, atan_one_lo = 3.06161699786838301793e-17;
+  const vd hi = select(high, splat(atan_one_hi), select(mid, splat(atan_half_hi), splat(0.0)));
+  const vd lo = select(high, splat(atan_one_lo), select(mid, splat(atan_half_lo), splat(0.0)));
+  constexpr double aT0 = 3.33333333333329318027e-01, aT1 = -1.99999999998764832476e-01,
+                   aT2 = 1.42857142725034663711e-01, aT3 = -1.11111104054623557880e-01,
+                   aT4 = 9.09088713343650656196e-02, aT5 = -7.69187620504482999495e-02,
+                   aT6 = 6.66107313738753120669e-02, aT7 = -5.83357013379057348645e-02,
+                   aT8 = 4.97687799461593236017e-02, aT9 = -3.65315727442169155270e-02,
+                   aT10 = 1.62858201153657823623e-02;
+  const vd z = x * x;
+  const vd w = z * z;
+  const vd s1 = z * (w * (w * (w * (w * (w * aT10 + aT8) + aT6) + aT4) + aT2) + aT0);
+  const vd s2 = w * (w * (w * (w * (w * aT9 + aT7) + aT5) + aT3) + aT1);
+  // atan t = hi − ((x·(s1 + s2) − lo) − x); above π/4: π/2 − atan t.
+  const vd tail = (x * (s1 + s2) - lo) - x;
+  constexpr double pio2_hi = 1.57079632679489655800e+00, pio2_lo = 6.12323399573676603587e-17;
+  // π/2 − (hi − tail) = (π/2 − hi) + (tail + pio2_lo); π/2 − hi is exact for these hi.
+  return select(upper, (pio2_hi - hi) + (tail + pio2_lo), hi - tail);
+}
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+}  // namespace posegeo::detail::simd

@@ -1,0 +1,121 @@
+// The spheres measure as a matrix: sqrt(Σ_b (l_b·∠(u_b, v_b))²).
+//
+// Bone directions are computed once per pose (bone_directions). Per pair and
+// bone the angle is 2·atan2(‖u − v‖, ‖u + v‖): for vectors of equal length (u
+// and v are rotations of the same d_b) it equals atan2(‖u×v‖, u·v), it is as
+// accurate at 0 and π, and it needs no cross product. The atan2 is vectorised
+// over eight pairs (pairwise_simd.hpp). Bones of zero length, and bones whose
+// direction is the same in every pose (angle exactly 0), are left out.
+#include <Eigen/Core>
+#include <vector>
+
+#include "pairwise_kernels.hpp"
+#include "pairwise_simd.hpp"
+#include "pairwise_tiles.hpp"
+#include "posegeo/kinematics.hpp"
+
+namespace posegeo::detail {
+namespace {
+
+using namespace simd;
+
+constexpr int kV = 2;  // vectors of lanes per block (16 output rows)
+constexpr int kTile = 96;
+static_assert(kTile % (kV * W) == 0);
+
+// u of every pose: poses × (3·bones), row-major.
+RowMatrixXd directions(const Skeleton& s, const RowMatrixXd& thetas, int threads) {
+  RowMatrixXd u(thetas.rows(), 3 * s.num_bones());
+  const Eigen::Index n = thetas.rows();
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Eigen::Matrix3Xd ui(3, s.num_bones());
+    bone_directions(s, thetas.row(i).transpose(), ui);
+    for (int b = 0; b < s.num_bones(); ++b) u.block<1, 3>(i, 3 * b) = ui.col(b).transpose();
+  }
+  return u;
+}
+
+struct Tables {
+  std::vector<int> bones;       // the bones that count
+  std::vector<double> weight;   // 2·l_b for those
+  std::ptrdiff_t lanes_ld = 0;
+  std::vector<double> lanes;    // [3·k + xyz][row], padded
+  RowMatrixXd bcast;            // [col][3·k + xyz]
+};
+
+// acc = Σ_k (w_k·atan2(‖u − v‖, ‖u + v‖)/…)² for 16 rows at L against one column.
+[[gnu::noinline]] void block(const Tables& t, const double* __restrict L, const double* __restrict B,
+                             vd (&out)[kV]) {
+  vd acc[kV];
+  for (int v = 0; v < kV; ++v) acc[v] = splat(0.0);
+  const int nb = static_cast<int>(t.bones.size());
+  for (int k = 0; k < nb; ++k) {
+    const double bx = B[3 * k], by = B[3 * k + 1], bz = B[3 * k + 2];
+    const double w = t.weight[k];
+    for (int v = 0; v < kV; ++v) {
+      const vd x = load(L + (3 * k) * t.lanes_ld + v * W);
+      const vd y = load(L + (3 * k + 1) * t.lanes_ld + v * W);
+      const vd z = load(L + (3 * k + 2) * t.lanes_ld + v * W);
+      const vd mx = x - bx, my = y - by, mz = z - bz;
+      const vd px = x + bx, py = y + by, pz = z + bz;
+      const vd m2 = mz * mz + (my * my + mx * mx);
+      const vd p2 = pz * pz + (py * py + px * px);
+      const vd a = w * vatan2_sq(m2, p2);  // l·∠ = 2l·atan2(‖u − v‖, ‖u + v‖)
+      acc[v] = a * a + acc[v];
+    }
+  }
+  for (int v = 0; v < kV; ++v) out[v] = vsqrt(acc[v]);
+}
+
+}  // namespace
+
+void spheres_distances(const Skeleton& s, const RowMatrixXd& a, const RowMatrixXd* b, const KernelRun& run) {
+  const Shape sh{a.rows(), b ? b->rows() : a.rows(), b == nullptr, run.out};
+  if (sh.rows == 0 || sh.cols == 0) return;
+  const RowMatrixXd ua = directions(s, a, run.threads);
+  const RowMatrixXd ub = b ? directions(s, *b, run.threads) : RowMatrixXd();
+  const RowMatrixXd& uc = b ? ub : ua;
+
+  Tables t;
+  for (int bone = 0; bone < s.num_bones(); ++bone) {
+    if (!(s.bones[bone].length > 0)) continue;
+    bool varies = false;
+    const auto first = ua.block<1, 3>(0, 3 * bone);
+    for (Eigen::Index i = 0; i < ua.rows() && !varies; ++i) varies = ua.block<1, 3>(i, 3 * bone) != first;
+    for (Eigen::Index i = 0; i < ub.rows() && !varies; ++i) varies = ub.block<1, 3>(i, 3 * bone) != first;
+    if (!varies) continue;
+    t.bones.push_back(bone);
+    t.weight.push_back(2 * s.bones[bone].length);
+  }
+  const int nb = static_cast<int>(t.bones.size());
+  t.lanes_ld = round_up(sh.rows, kTile);
+  t.lanes.assign(std::max<std::size_t>(1, 3 * static_cast<std::size_t>(nb) * t.lanes_ld), 0.0);
+  for (int k = 0; k < nb; ++k)
+    for (int e = 0; e < 3; ++e)
+      for (std::ptrdiff_t r = 0; r < sh.rows; ++r) t.lanes[(3 * k + e) * t.lanes_ld + r] = ua(r, 3 * t.bones[k] + e);
+  t.bcast.resize(sh.cols, std::max(1, 3 * nb));
+  for (std::ptrdiff_t c = 0; c < sh.cols; ++c)
+    for (int k = 0; k < nb; ++k)
+      for (int e = 0; e < 3; ++e) t.bcast(c, 3 * k + e) = uc(c, 3 * t.bones[k] + e);
+
+  const auto tiles = tile_list(sh, kTile);
+  zero_diagonal(sh);
+  run_tasks(
+      tiles.size(), total_pairs(sh), run.threads, run.progress, [] { return 0; },
+      [&](std::size_t task, int) {
+        const auto [i, j] = tiles[task];
+        std::size_t pairs = 0;
+        vd val[kV];
+        const std::ptrdiff_t c1 = std::min<std::ptrdiff_t>((j + 1) * kTile, sh.cols);
+        for (std::ptrdiff_t c = j * kTile; c < c1; ++c)
+          for (std::ptrdiff_t rb = i * kTile; rb < (i + 1) * kTile; rb += kV * W) {
+            if (rb >= sh.rows || (sh.symmetric && rb >= c)) break;
+            block(t, t.lanes.data() + rb, t.bcast.data() + c * t.bcast.cols(), val);
+            pairs += store_lanes<kV>(sh, rb, c, val);
+          }
+        return pairs;
+      });
+}
+
+}  // namespace posegeo::detail

@@ -1,0 +1,139 @@
+// BVH reader/writer: a hand-written file against positions worked out by hand,
+// and ASF+AMC -> BVH -> text -> read_bvh against a reference ASF FK.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <numbers>
+
+#include "posegeo/data_path.hpp"
+#include "posegeo/error.hpp"
+#include "posegeo/io/amc.hpp"
+#include "posegeo/io/asf.hpp"
+#include "posegeo/io/bvh.hpp"
+#include "reference_fk.hpp"
+
+namespace posegeo {
+namespace {
+
+const std::string kData = POSEGEO_TEST_DATA;
+
+TEST(Bvh, MiniStructure) {
+  const BvhMotion b = read_bvh(kData + "/mini.bvh");
+  ASSERT_EQ(b.num_joints(), 5);
+  EXPECT_EQ(b.joints[0].name, "hips");
+  EXPECT_EQ(b.joints[2].name, "spine_end");
+  EXPECT_TRUE(b.joints[2].end_site);
+  EXPECT_EQ(b.joints[3].parent, 0);
+  EXPECT_EQ(b.joints[4].parent, 3);
+  EXPECT_EQ(b.channels, 11);
+  EXPECT_EQ(b.joints[3].channel_offset, 9);
+  EXPECT_EQ(b.joints[3].channels, (std::vector<BvhChannel>{BvhChannel::Zrotation, BvhChannel::Xposition}));
+  EXPECT_EQ(b.frames(), 2);
+  EXPECT_DOUBLE_EQ(b.fps(), 25.0);
+  EXPECT_EQ(b.rotation_dofs(), 4);  // spine 3 + leg 1 (root excluded)
+  EXPECT_EQ(b.values(1, 10), 0.5);
+}
+
+TEST(Bvh, MiniPositionsByHand) {
+  const BvhMotion b = read_bvh(kData + "/mini.bvh");
+  auto p = b.positions(0);
+  const double rest[5][3] = {{0, 0, 0}, {0, 1, 0}, {0, 3, 0}, {1, 0, 0}, {1, -3, 0}};
+  for (int j = 0; j < 5; ++j)
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(p(j, k), rest[j][k], 1e-15);
+  // Frame 2: root at (10,20,30) turned 90° about z; spine another 90° about z;
+  // leg moved 0.5 along its x and turned 90° about z.
+  p = b.positions(1);
+  const double moved[5][3] = {{10, 20, 30}, {9, 20, 30}, {9, 18, 30}, {10, 21.5, 30}, {10, 24.5, 30}};
+  for (int j = 0; j < 5; ++j)
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(p(j, k), moved[j][k], 1e-13) << j << "," << k;
+  EXPECT_THROW(b.positions(2), std::out_of_range);
+}
+
+TEST(Bvh, WriteReadKeepsEverything) {
+  const BvhMotion b = read_bvh(kData + "/mini.bvh");
+  const BvhMotion c = parse_bvh(format_bvh(b), "again.bvh");
+  ASSERT_EQ(c.num_joints(), b.num_joints());
+  for (int j = 0; j < b.num_joints(); ++j) {
+    EXPECT_EQ(c.joints[j].name, b.joints[j].name);
+    EXPECT_EQ(c.joints[j].parent, b.joints[j].parent);
+    EXPECT_EQ(c.joints[j].offset, b.joints[j].offset);
+    EXPECT_EQ(c.joints[j].channels, b.joints[j].channels);
+  }
+  EXPECT_EQ(c.values, b.values);
+  EXPECT_EQ(c.frame_time, b.frame_time);
+}
+
+// The BVH of an ASF motion puts every ASF joint where the ASF FK puts it: the
+// root, each bone's start (a BVH JOINT) and each leaf's end (an End Site).
+void expect_same_joints(const Skeleton& sk, const Motion& m, const std::string& where) {
+  const BvhMotion direct = to_bvh(m, sk);
+  const std::string path = ::testing::TempDir() + "/bvh_test.bvh";
+  write_bvh(path, direct);
+  const BvhMotion b = read_bvh(path);
+  std::remove(path.c_str());
+  ASSERT_EQ(b.frames(), m.frames());
+  EXPECT_DOUBLE_EQ(b.fps(), m.fps);
+  std::vector<int> children(sk.num_bones(), 0);
+  for (const Bone& bone : sk.bones)
+    if (bone.parent >= 0) ++children[bone.parent];
+  for (int f = 0; f < m.frames(); f += std::max(1, m.frames() / 7)) {
+    const Eigen::MatrixXd P = test::ref_fk(sk, m, f);  // joint 0 root, b+1 end of bone b
+    const auto Q = b.positions(f);
+    const double scale = 1 + P.cwiseAbs().maxCoeff();
+    int checked = 0;
+    for (int j = 0; j < b.num_joints(); ++j) {
+      const BvhJoint& jt = b.joints[j];
+      Eigen::Vector3d want;
+      if (j == 0) {
+        want = P.row(0).transpose();
+      } else if (jt.end_site) {
+        const int bone = sk.find_bone(b.joints[jt.parent].name);
+        ASSERT_GE(bone, 0);
+        EXPECT_EQ(children[bone], 0);
+        want = P.row(bone + 1).transpose();
+      } else {
+        const int bone = sk.find_bone(jt.name);
+        ASSERT_GE(bone, 0) << jt.name;
+        const int parent = sk.bones[bone].parent;
+        want = P.row(parent + 1).transpose();  // start = parent's end (root: the root)
+      }
+      EXPECT_LT((Q.row(j).transpose() - want).norm(), 1e-12 * scale) << where << " frame " << f << " joint " << jt.name;
+      ++checked;
+    }
+    EXPECT_EQ(checked, b.num_joints());
+  }
+}
+
+TEST(Bvh, FromAsfMiniMatchesReferenceFk) {
+  const Skeleton sk = read_asf(kData + "/mini.asf");
+  Motion m = read_amc(kData + "/mini.amc", sk, 30.0);
+  expect_same_joints(sk, m, "mini");
+  // Gimbal lock of the ZXY decomposition (X = ±90°) still gives the right points.
+  m.theta.setZero();
+  m.theta(0, 0) = std::numbers::pi / 2;
+  m.root(0, 4) = -std::numbers::pi / 2;
+  expect_same_joints(sk, m, "mini gimbal");
+}
+
+TEST(Bvh, FromCmuTrialMatchesReferenceFk) {
+  const std::string dir = find_data_dir();
+  const Skeleton sk = read_asf(dir + "/subjects/16/16.asf");
+  const Motion m = read_amc(dir + "/subjects/16/16_35.amc.gz", sk);
+  const BvhMotion b = to_bvh(m, sk);
+  // One JOINT per bone, one End Site per leaf (CMU: 30 bones, 5 leaves... fingers, thumbs, toes, head).
+  int ends = 0;
+  for (const BvhJoint& j : b.joints) ends += j.end_site;
+  EXPECT_EQ(b.num_joints(), 1 + 30 + ends);
+  EXPECT_EQ(ends, 7);  // ltoes rtoes head lfingers lthumb rfingers rthumb
+  expect_same_joints(sk, m, "16_35");
+}
+
+TEST(Bvh, ToBvhNeedsTheSkeletonsDofs) {
+  const Skeleton sk = read_asf(kData + "/mini.asf");
+  Motion m;
+  m.theta.resize(1, 2);
+  EXPECT_THROW(to_bvh(m, sk), InputError);
+}
+
+}  // namespace
+}  // namespace posegeo
