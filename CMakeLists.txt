@@ -27,7 +27,8 @@ find_package(spectra QUIET)
 
 # Flags shared by every posegeo target (not by the dependencies).
 add_library(posegeo_flags INTERFACE)
-target_compile_options(posegeo_flags INTERFACE -Wall -Wextra -Wno-unused-parameter)
+# GCC 12 + -march=native floods false -Wmaybe-uninitialized from Eigen's AVX-512 code.
+target_compile_options(posegeo_flags INTERFACE -Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
 if(POSEGEO_NATIVE)
   target_compile_options(posegeo_flags INTERFACE -march=native)
 endif()
@@ -53,6 +54,10 @@ endfunction()
 
 file(GLOB POSEGEO_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/io/*.cpp)
 posegeo_layer(posegeo_core SOURCES ${POSEGEO_CORE_SOURCES} DEPS Eigen3::Eigen ZLIB::ZLIB)
+# Eigen would split its matrix products by the OpenMP thread count, and so change
+# their rounding with it; posegeo parallelises over pairs instead. PUBLIC, so every
+# translation unit that sees Eigen agrees (one definition of each template).
+target_compile_definitions(posegeo_core PUBLIC EIGEN_DONT_PARALLELIZE)
 
 file(GLOB POSEGEO_KIN_SOURCES CONFIGURE_DEPENDS src/kinematics/*.cpp)
 posegeo_layer(posegeo_kinematics SOURCES ${POSEGEO_KIN_SOURCES} DEPS posegeo_core)

@@ -34,7 +34,7 @@ def main(out="quickstart.png"):
     D = posegeo.pairwise(skeleton, poses, metric="geodesic-approx")
     D_angle = posegeo.pairwise(skeleton, poses, metric="angle")
 
-    fig, axes = plt.subplots(1, 2, figsize=(9, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.4), layout="constrained")
     for ax, M, name, unit in [(axes[0], D, "geodesic-approx", "ASF length units"),
                               (axes[1], D_angle, "angle", "radians")]:
         mds = posegeo.classical_mds(M, dims=2)

@@ -4,12 +4,32 @@
 // share of frames in the right cluster under the best matching of clusters to
 // classes. Tasks where no bandwidth gives two clusters are counted, not scored.
 #include <optional>
+#include <tuple>
+#include <utility>
 
 #include "experiments.hpp"
 #include "posegeo/learn/cluster_accuracy.hpp"
 #include "posegeo/learn/medoid_shift.hpp"
 
 namespace posegeo::experiments {
+namespace {
+
+// Two clusters against two classes: the mean of the two class recalls under the
+// better of the two matchings (0.5 for any split that ignores the classes), and
+// the share of frames in the smaller cluster.
+std::pair<double, double> balanced_accuracy(const std::vector<int>& labels, const std::vector<int>& classes) {
+  double c[2][2] = {{0, 0}, {0, 0}}, n_class[2] = {0, 0}, n_cluster[2] = {0, 0};
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    c[labels[i]][classes[i]] += 1;
+    n_class[classes[i]] += 1;
+    n_cluster[labels[i]] += 1;
+  }
+  const double same = 0.5 * (c[0][0] / n_class[0] + c[1][1] / n_class[1]);
+  const double swapped = 0.5 * (c[1][0] / n_class[0] + c[0][1] / n_class[1]);
+  return {std::max(same, swapped), std::min(n_cluster[0], n_cluster[1]) / static_cast<double>(labels.size())};
+}
+
+}  // namespace
 
 nlohmann::json run_clustering(const Context& ctx, const FrameSet& set, const Matrices& D) {
   std::vector<std::array<int, 2>> tasks;
@@ -40,16 +60,17 @@ nlohmann::json run_clustering(const Context& ctx, const FrameSet& set, const Mat
                         {"baseline", {{"rule", "all frames in one cluster"}, {"mean_accuracy", mean(baseline)},
                                       {"accuracies", baseline}}}};
   for (const auto& [metric, M] : D) {
-    std::vector<std::optional<double>> acc(n), bandwidth(n);
+    std::vector<std::optional<double>> acc(n), bandwidth(n), balanced(n), smaller(n);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(ctx.threads)
     for (int k = 0; k < n; ++k) {
       const std::optional<BandwidthSearch> search = bandwidth_for_clusters(submatrix(M, index[k]), 2);
       if (search && search->result.clusters == 2) {
         acc[k] = cluster_accuracy(search->result.labels, classes[k]);
         bandwidth[k] = search->bandwidth;
+        std::tie(balanced[k], smaller[k]) = balanced_accuracy(search->result.labels, classes[k]);
       }
     }
-    std::vector<double> scored, base_same;
+    std::vector<double> scored, base_same, bal, small;
     nlohmann::json accuracies = nlohmann::json::array(), bandwidths = nlohmann::json::array();
     for (int k = 0; k < n; ++k) {
       accuracies.push_back(acc[k] ? nlohmann::json(*acc[k]) : nlohmann::json(nullptr));
@@ -57,6 +78,8 @@ nlohmann::json run_clustering(const Context& ctx, const FrameSet& set, const Mat
       if (acc[k]) {
         scored.push_back(*acc[k]);
         base_same.push_back(baseline[k]);
+        bal.push_back(*balanced[k]);
+        small.push_back(*smaller[k]);
       }
     }
     nlohmann::json r = {{"tasks_with_two_clusters", static_cast<int>(scored.size())},
@@ -67,6 +90,9 @@ nlohmann::json run_clustering(const Context& ctx, const FrameSet& set, const Mat
       r["mean_accuracy"] = mean(scored);
       r["median_accuracy"] = quantile(scored, 0.5);
       r["baseline_same_tasks"] = mean(base_same);
+      r["mean_balanced_accuracy"] = mean(bal);
+      r["mean_smaller_cluster_share"] = mean(small);
+      r["median_smaller_cluster_share"] = quantile(small, 0.5);
     } else {
       r["mean_accuracy"] = nullptr;
     }

@@ -25,6 +25,10 @@ nlohmann::json run_classification(const Context& ctx, const FrameSet& set, const
 // §3.4: medoid-shift with two clusters on every (walk, run) pair of trials of `set`.
 nlohmann::json run_clustering(const Context& ctx, const FrameSet& set, const Matrices& D);
 
+// Beyond the paper: experiments 3 and 4 (angle, position, spheres, geodesic-approx)
+// on the trial selections of seeds S+1 … S+seeds; spread of the accuracies.
+nlohmann::json run_seed_sensitivity(Context& ctx, int seeds);
+
 // Fig. 1b: Euclidean mean of joint positions vs the intrinsic mean of a jumping-jacks trial.
 nlohmann::json run_mean_pose(Context& ctx);
 

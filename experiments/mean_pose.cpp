@@ -2,7 +2,8 @@
 // mean of joint positions leaves the set of poses a body can take (bones change
 // length); the intrinsic mean under geodesic-approx is a pose F(θ*), so it keeps
 // every bone length exactly.
-#include <Eigen/Cholesky>
+#include <ceres/gradient_problem.h>
+#include <ceres/gradient_problem_solver.h>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -47,66 +48,61 @@ double geodesic_approx_with_gradient(const Skeleton& s, const Eigen::VectorXd& a
 
 namespace {
 
-double objective(const Skeleton& s, const Eigen::VectorXd& theta, const RowMatrixXd& thetas, int segments,
-                 int threads) {
-  const int n = static_cast<int>(thetas.rows());
-  std::vector<double> d(n);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int i = 0; i < n; ++i) d[i] = geodesic_approx_distance(s, theta, thetas.row(i).transpose(), segments);
-  double f = 0;
-  for (double x : d) f += x * x;  // in order: the same bits for any thread count
-  return f;
-}
+// f(θ) = Σᵢ d(θ, θᵢ)² and its gradient, for Ceres' line-search solver. The frames
+// are spread over threads; the sums run in frame order (same bits for any count).
+class MeanObjective final : public ceres::FirstOrderFunction {
+ public:
+  MeanObjective(const Skeleton& s, const RowMatrixXd& thetas, int segments, int threads)
+      : s_(s), thetas_(thetas), segments_(segments), threads_(threads),
+        dist_(thetas.rows()), grads_(thetas.rows()) {}
+  int NumParameters() const override { return s_.dofs; }
+  bool Evaluate(const double* x, double* cost, double* gradient) const override {
+    const Eigen::VectorXd theta = Eigen::Map<const Eigen::VectorXd>(x, s_.dofs);
+    const int n = static_cast<int>(thetas_.rows());
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (int i = 0; i < n; ++i)
+      dist_[i] = geodesic_approx_with_gradient(s_, theta, thetas_.row(i).transpose(), segments_,
+                                               gradient ? &grads_[i] : nullptr);
+    double f = 0;
+    for (int i = 0; i < n; ++i) f += dist_[i] * dist_[i];
+    *cost = f;
+    if (gradient) {
+      Eigen::Map<Eigen::VectorXd> g(gradient, s_.dofs);
+      g.setZero();
+      for (int i = 0; i < n; ++i) g += 2 * dist_[i] * grads_[i];
+    }
+    return std::isfinite(f);
+  }
+
+ private:
+  const Skeleton& s_;
+  const RowMatrixXd& thetas_;
+  int segments_, threads_;
+  mutable std::vector<double> dist_;
+  mutable std::vector<Eigen::VectorXd> grads_;
+};
 
 }  // namespace
 
 IntrinsicMean intrinsic_mean(const Skeleton& s, const RowMatrixXd& thetas, int segments, int max_iterations,
                              int threads) {
-  const int n = static_cast<int>(thetas.rows());
   IntrinsicMean out;
   out.theta = thetas.colwise().mean().transpose();
-  double f = objective(s, out.theta, thetas, segments, threads);
-  out.start_objective = f;
-  std::vector<Eigen::VectorXd> grads(n);
-  std::vector<double> dist(n);
-  for (int it = 0; it < max_iterations; ++it) {
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (int i = 0; i < n; ++i)
-      dist[i] = geodesic_approx_with_gradient(s, out.theta, thetas.row(i).transpose(), segments, &grads[i]);
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(s.dofs);
-    for (int i = 0; i < n; ++i) g += 2 * dist[i] * grads[i];
-    Eigen::MatrixXd G = metric_tensor(s, out.theta);
-    const double lambda = 1e-6 * std::max(G.trace(), 1e-12) / s.dofs;
-    G.diagonal().array() += lambda;
-    const Eigen::VectorXd delta = -G.ldlt().solve(g) / (2.0 * n);
-    const double slope = g.dot(delta);  // < 0: G + λI is positive definite
-    ++out.iterations;
-    if (!(slope < 0) || delta.norm() < 1e-12) {
-      out.converged = true;
-      break;
-    }
-    double t = 1, f_new = f;
-    bool accepted = false;
-    for (int halve = 0; halve < 40; ++halve, t *= 0.5) {
-      f_new = objective(s, out.theta + t * delta, thetas, segments, threads);
-      if (f_new <= f + 1e-4 * t * slope) {
-        accepted = true;
-        break;
-      }
-    }
-    if (!accepted) {  // no decrease left within rounding
-      out.converged = t * delta.norm() < 1e-8;
-      break;
-    }
-    out.theta += t * delta;
-    const double change = f - f_new;
-    f = f_new;
-    if (change <= 1e-12 * f) {
-      out.converged = true;
-      break;
-    }
-  }
-  out.objective = f;
+  ceres::GradientProblem problem(new MeanObjective(s, thetas, segments, threads));
+  ceres::GradientProblemSolver::Options o;
+  o.line_search_direction_type = ceres::BFGS;
+  o.max_num_iterations = max_iterations;
+  o.function_tolerance = 1e-12;
+  o.gradient_tolerance = 1e-10;
+  o.parameter_tolerance = 1e-12;
+  o.logging_type = ceres::SILENT;
+  ceres::GradientProblemSolver::Summary summary;
+  ceres::Solve(o, problem, out.theta.data(), &summary);
+  out.start_objective = summary.initial_cost;
+  out.objective = summary.final_cost;
+  out.iterations = static_cast<int>(summary.iterations.size()) - 1;  // entry 0 is the start
+  out.converged = summary.termination_type == ceres::CONVERGENCE;
+  out.message = summary.message;
   return out;
 }
 
@@ -181,7 +177,7 @@ nlohmann::json run_mean_pose(Context& ctx) {
   }
   euclid /= n;
   const Eigen::VectorXd angle_mean = thetas.colwise().mean().transpose();
-  const IntrinsicMean im = intrinsic_mean(s, thetas, 10, ctx.options.quick ? 30 : 100, ctx.threads);
+  const IntrinsicMean im = intrinsic_mean(s, thetas, 10, ctx.options.quick ? 100 : 500, ctx.threads);
   const Eigen::VectorXd F_intrinsic = forward_kinematics(s, im.theta);
   const Eigen::VectorXd F_angle = forward_kinematics(s, angle_mean);
 
@@ -199,8 +195,9 @@ nlohmann::json run_mean_pose(Context& ctx) {
       {"fps", fps},
       {"frames", n},
       {"frame_indices", idx},
-      {"method", "Riemannian gradient descent on sum of squared geodesic-approx (N = 10) distances, "
-                 "steps -(G + lambda I)^-1 grad / (2n), Armijo halving, from the mean of the angles"},
+      {"method", "minimise sum_i d(theta, theta_i)^2, d = geodesic-approx (N = 10), closed-form gradient, "
+                 "BFGS line search (Ceres GradientProblemSolver), from the mean of the angles"},
+      {"solver_message", im.message},
       {"iterations", im.iterations},
       {"converged", im.converged},
       {"objective_angle_mean", im.start_objective},

@@ -1,6 +1,7 @@
 #pragma once
 // The pieces of experiment 5 (fig. 1b), exposed for the tests.
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "posegeo/motion.hpp"
@@ -19,15 +20,16 @@ struct IntrinsicMean {
   Eigen::VectorXd theta;
   double objective = 0;        // Σᵢ d(θ, θᵢ)² at theta
   double start_objective = 0;  // the same at the start (the mean of the angles)
-  int iterations = 0;
+  int iterations = 0;          // BFGS iterations
   bool converged = false;
+  std::string message;         // the solver's own words
 };
 
-// Minimises f(θ) = Σᵢ d(θ, θᵢ)², d = geodesic-approx, from the mean of the angles.
-// Karcher-style Riemannian gradient steps: δ = −(G(θ) + λI)⁻¹ ∇f / (2n), with
-// G = JᵀJ the metric at θ (so that δ ≈ the mean of the log maps), then halving
-// the step until f decreases enough (Armijo). Stops when f changes by less than
-// 1e-12 relative or after max_iterations.
+// Minimises f(θ) = Σᵢ d(θ, θᵢ)², d = geodesic-approx, from the mean of the angles:
+// BFGS with a line search (Ceres' GradientProblemSolver) on the closed-form
+// gradient above. BFGS because the objective has long, curved valleys (arm Euler
+// angles) where gradient steps, even scaled by the metric G = JᵀJ, crawl.
+// A local minimum: the intrinsic mean need not be unique.
 IntrinsicMean intrinsic_mean(const Skeleton& s, const RowMatrixXd& thetas, int segments, int max_iterations,
                              int threads);
 

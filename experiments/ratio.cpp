@@ -69,6 +69,41 @@ nlohmann::json fig3a_data(const Context& ctx, const Skeleton& s, const RowMatrix
           {"explained", {sv[0] * sv[0] / total, sv.size() > 1 ? sv[1] * sv[1] / total : 0.0}}};
 }
 
+std::vector<std::array<int, 2>> draw_pairs(std::mt19937& rng, int frames, int count) {
+  std::vector<std::array<int, 2>> pair(count);
+  for (auto& p : pair) {
+    p[0] = static_cast<int>(uniform_below(rng, frames));
+    p[1] = static_cast<int>(uniform_below(rng, frames - 1));
+    if (p[1] >= p[0]) ++p[1];  // two different frames
+  }
+  return pair;
+}
+
+std::vector<Geodesic> solve(const Context& ctx, const Skeleton& s, const Motion& m,
+                            const std::vector<std::array<int, 2>>& pair) {
+  GeodesicOptions go;
+  go.segments = kSegments;
+  const int n = static_cast<int>(pair.size());
+  std::vector<Geodesic> geo(n);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(ctx.threads)
+  for (int k = 0; k < n; ++k)
+    geo[k] = geodesic(s, m.theta.row(pair[k][0]).transpose(), m.theta.row(pair[k][1]).transpose(), go);
+  return geo;
+}
+
+// The dofs that change most between two frames: what the straight line turns.
+nlohmann::json largest_turns(const Skeleton& s, const Motion& m, const std::array<int, 2>& p, int count) {
+  const std::vector<std::string> names = s.dof_names();
+  std::vector<int> order(s.dofs);
+  for (int k = 0; k < s.dofs; ++k) order[k] = k;
+  auto delta = [&](int k) { return std::abs(m.theta(p[0], k) - m.theta(p[1], k)); };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return delta(a) > delta(b); });
+  nlohmann::json out = nlohmann::json::array();
+  for (int i = 0; i < std::min(count, s.dofs); ++i)
+    out.push_back({{"dof", names[order[i]]}, {"degrees", delta(order[i]) * 180.0 / 3.14159265358979323846}});
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json run_ratio(Context& ctx) {
@@ -86,21 +121,10 @@ nlohmann::json run_ratio(Context& ctx) {
   if (m.frames() < 2) return skipped(data.entry(row).trial + " has fewer than 2 frames");
 
   const int pairs = ctx.options.quick ? 20 : 100;
-  std::vector<std::array<int, 2>> pair(pairs);
-  for (auto& p : pair) {
-    p[0] = static_cast<int>(uniform_below(rng, m.frames()));
-    p[1] = static_cast<int>(uniform_below(rng, m.frames() - 1));
-    if (p[1] >= p[0]) ++p[1];  // two different frames
-  }
+  const std::vector<std::array<int, 2>> pair = draw_pairs(rng, m.frames(), pairs);
   ctx.say("  " + std::to_string(pairs) + " geodesics (N = " + std::to_string(kSegments) + ") in " +
           data.entry(row).trial);
-
-  GeodesicOptions go;
-  go.segments = kSegments;
-  std::vector<Geodesic> geo(pairs);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(ctx.threads)
-  for (int k = 0; k < pairs; ++k)
-    geo[k] = geodesic(s, m.theta.row(pair[k][0]).transpose(), m.theta.row(pair[k][1]).transpose(), go);
+  const std::vector<Geodesic> geo = solve(ctx, s, m, pair);
 
   std::vector<double> ratios, lengths, line_lengths;
   int converged = 0, iterations_max = 0;
@@ -131,8 +155,47 @@ nlohmann::json run_ratio(Context& ctx) {
                         {"max_iterations_used", iterations_max},
                         {"median_line_length", quantile(line_lengths, 0.5)},
                         {"figure_pair", pair[pick]},
+                        {"worst_pair_largest_turns", largest_turns(s, m, pair[pick], 4)},
                         {"frame_pairs", pairs_list},
                         {"ratios", ratios}};
+
+  // Beyond the paper: how much r depends on the trial. A few other walking trials,
+  // fewer pairs each, from the same stream.
+  std::vector<int> others;
+  for (int r : walks)
+    if (r != row) others.push_back(r);
+  others = choose_sorted(rng, others, std::min<int>(ctx.options.quick ? 2 : 8, static_cast<int>(others.size())));
+  const int other_pairs = ctx.options.quick ? 5 : 25;
+  if (!others.empty()) {
+    ctx.say("  " + std::to_string(others.size() * other_pairs) + " more in " + std::to_string(others.size()) +
+            " other walking trials");
+    data.load(others, ctx.threads);
+  }
+  nlohmann::json other = nlohmann::json::array();
+  std::vector<double> other_min;
+  for (int r : others) {
+    const Motion& mo = data.motion(r);
+    if (mo.frames() < 2) continue;
+    const Skeleton& so = data.skeleton_of(r);
+    const std::vector<std::array<int, 2>> po = draw_pairs(rng, mo.frames(), other_pairs);
+    const std::vector<Geodesic> go = solve(ctx, so, mo, po);
+    std::vector<double> ro;
+    for (const Geodesic& g : go) ro.push_back(g.summary.ratio);
+    const int worst = static_cast<int>(std::min_element(ro.begin(), ro.end()) - ro.begin());
+    other_min.push_back(ro[worst]);
+    other.push_back({{"trial", data.entry(r).trial},
+                     {"pairs", other_pairs},
+                     {"min", ro[worst]},
+                     {"median", quantile(ro, 0.5)},
+                     {"worst_pair", po[worst]},
+                     {"worst_pair_largest_turns", largest_turns(so, mo, po[worst], 3)}});
+  }
+  out["other_trials"] = other;
+  out["trials"] = trial_ids(data, [&] {
+    std::vector<int> all{row};
+    all.insert(all.end(), others.begin(), others.end());
+    return all;
+  }());
 
   const RowMatrixXd line = straight_line(m.theta.row(pair[pick][0]).transpose(),
                                          m.theta.row(pair[pick][1]).transpose(), kSegments);

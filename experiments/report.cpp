@@ -1,5 +1,6 @@
 // report.md: one section per experiment, our numbers beside the paper's, the
 // trials used, the figures, and notes on where and why we differ.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -95,18 +96,23 @@ void classification_table(std::ostringstream& md, const json& c, bool with_paper
 }
 
 void clustering_table(std::ostringstream& md, const json& c, bool with_paper) {
-  md << "| measure | mean accuracy | median | tasks without 2 clusters | baseline on the same tasks |"
-     << (with_paper ? " paper |" : "") << "\n|---|---|---|---|---|" << (with_paper ? "---|" : "") << "\n";
+  md << "| measure | mean accuracy | median | balanced accuracy | frames in the smaller cluster | tasks without 2 "
+        "clusters |"
+     << (with_paper ? " paper |" : "") << "\n|---|---|---|---|---|---|" << (with_paper ? "---|" : "") << "\n";
   for (const char* m : kMeasureOrder) {
     if (!c.contains(m)) continue;
     const json& r = c[m];
     std::string paper = std::string(m) == "angle" ? "60 %" : std::string(m) == "geodesic-approx" ? "65 %" : "–";
     md << "| " << m << " | " << pct(r, "mean_accuracy") << " | " << pct(r, "median_accuracy") << " | "
-       << r.value("tasks_without_two_clusters", 0) << " of " << c.value("tasks", 0) << " | "
-       << pct(r, "baseline_same_tasks") << " |" << (with_paper ? " " + paper + " |" : "") << "\n";
+       << pct(r, "mean_balanced_accuracy") << " | " << pct(r, "mean_smaller_cluster_share") << " | "
+       << r.value("tasks_without_two_clusters", 0) << " of " << c.value("tasks", 0) << " |"
+       << (with_paper ? " " + paper + " |" : "") << "\n";
   }
   md << "| *baseline: all frames in one cluster* | " << pct(c.value("baseline", json::object()), "mean_accuracy")
-     << " | | | |" << (with_paper ? " – |" : "") << "\n\n";
+     << " | | 50.0 % | 0 % | |" << (with_paper ? " – |" : "") << "\n\n";
+  md << "Balanced accuracy = the mean of the walk and the run recall under the better matching; any split "
+        "that ignores the classes scores 50 %, so it is not inflated by the walks having more frames than "
+        "the runs (the baseline row).\n\n";
 }
 
 void walk_run_data(std::ostringstream& md, const json& c) {
@@ -162,6 +168,31 @@ std::string format_report(const json& R) {
     md << "| largest r | " << num(ra, "max", 4) << " | ≤ 1 |\n";
     md << "| pairs with r < 0.99 | " << ra.value("below_0_99", 0) << " | – |\n";
     md << "| solves converged | " << ra.value("converged", 0) << " of " << ra.value("pairs", 0) << " | – |\n\n";
+    if (ra.contains("worst_pair_largest_turns") && !ra["worst_pair_largest_turns"].empty()) {
+      md << "In the pair with the smallest r the straight line turns most: ";
+      bool first = true;
+      for (const auto& t : ra["worst_pair_largest_turns"]) {
+        md << (first ? "" : ", ") << t.value("dof", std::string()) << " by " << num(t, "degrees", 0) << "°";
+        first = false;
+      }
+      md << ".\n\n";
+    }
+    if (ra.contains("other_trials") && !ra["other_trials"].empty()) {
+      md << "Beyond the paper: how much r depends on the trial (other walking trials drawn with the same seed, "
+         << ra["other_trials"][0].value("pairs", 0) << " random pairs each).\n\n"
+         << "| trial | smallest r | median r | largest turns in the worst pair |\n|---|---|---|---|\n";
+      for (const auto& o : ra["other_trials"]) {
+        md << "| " << o.value("trial", std::string()) << " | " << num(o, "min", 3) << " | " << num(o, "median", 3)
+           << " | ";
+        bool first = true;
+        for (const auto& t : o.value("worst_pair_largest_turns", json::array())) {
+          md << (first ? "" : ", ") << t.value("dof", std::string()) << " " << num(t, "degrees", 0) << "°";
+          first = false;
+        }
+        md << " |\n";
+      }
+      md << "\n";
+    }
     const double mn = get(ra, "min");
     if (std::isfinite(mn))
       md << (mn >= 0.94 ? "As in the paper, the straight line is nearly as short as the geodesic: the "
@@ -271,10 +302,10 @@ std::string format_report(const json& R) {
        << num(mp, "window_seconds", 0) << " s (the trial goes on with other exercises), at " << num(mp, "fps", 0)
        << " Hz: " << mp.value("frames", 0) << " frames, on the trial's own skeleton. The Euclidean mean "
           "averages the joint positions F(θᵢ). The intrinsic mean minimises Σᵢ d(θ, θᵢ)² with d = "
-          "geodesic-approx (N = 10), by Riemannian gradient steps δ = −(G + λI)⁻¹∇f / (2n) (G = JᵀJ at the "
-          "current θ, λ = 10⁻⁶·tr G / dofs; δ approximates the mean of the log maps, as in a Karcher-mean "
-          "iteration), the gradient in closed form from the Jacobian, steps halved until f decreases "
-          "(Armijo), started at the mean of the angles: "
+          "geodesic-approx (N = 10), by BFGS with a line search (Ceres GradientProblemSolver) on the "
+          "gradient in closed form from the Jacobian (∂θₙ/∂θ = (1 − n/N)·I along the line), started at "
+          "the mean of the angles (gradient steps scaled by the metric G = JᵀJ, a Karcher-mean-style "
+          "iteration, crawled along the valleys of the arm angles): "
        << mp.value("iterations", 0) << " iterations, " << (mp.value("converged", false) ? "converged" : "not converged")
        << ".\n\n";
     md << "| mean | largest bone-length error | mean bone-length error | worst bone | Σᵢ d(θ, θᵢ)² |\n"
@@ -299,36 +330,121 @@ std::string format_report(const json& R) {
     figure(md, R, "fig1b.png", "Fig. 1b: Euclidean mean of joint positions vs the intrinsic mean (front view)");
   }
 
+  // Seeds ------------------------------------------------------------------------------------------
+  md << "## Control: other draws of the trials for §3.3 and §3.4 (not in the paper)\n\n";
+  const json& ss = R.value("seed_sensitivity", json());
+  if (!skipped_section(md, ss)) {
+    md << "The same classification and clustering on the walk/run selections of seeds "
+       << list(ss.value("seeds", json::array())) << " (" << ss.value("walk", 0) << " + " << ss.value("run", 0)
+       << " trials each): mean (smallest – largest) over the draws.\n\n";
+    md << "| measure | sequence accuracy | frame accuracy | clustering accuracy | clustering balanced accuracy |\n"
+          "|---|---|---|---|---|\n";
+    auto cell = [&](const json& x) {
+      if (!x.is_object()) return std::string("–");
+      return fixed(100 * get(x, "mean"), 1) + " % (" + fixed(100 * get(x, "min"), 0) + " – " +
+             fixed(100 * get(x, "max"), 0) + " %)";
+    };
+    for (const char* m : kMeasureOrder) {
+      if (!ss.contains(m)) continue;
+      const json& r = ss[m];
+      md << "| " << m << " | " << cell(r.value("sequence_accuracy", json())) << " | "
+         << cell(r.value("frame_accuracy", json())) << " | " << cell(r.value("clustering_mean_accuracy", json()))
+         << " | " << cell(r.value("clustering_balanced_accuracy", json())) << " |\n";
+    }
+    const json& v = ss.value("sequence_accuracy_geodesic_vs_angle", json::object());
+    md << "\nSequence accuracy of geodesic-approx against angle over these draws: higher in "
+       << v.value("higher", 0) << ", equal in " << v.value("equal", 0) << ", lower in " << v.value("lower", 0)
+       << ".\n\n";
+  }
+
   // Notes ------------------------------------------------------------------------------------------
   md << "## Where and why we differ from the paper\n\n";
   md << "* **Trials.** The paper does not list its trials. Ours are drawn from the manifest labels with seed "
-     << R.value("seed", 0u) << " and listed above; a different seed gives different trials, and with only 10 "
-        "trials per class one trial is 5–10 % of a sequence accuracy.\n";
+     << R.value("seed", 0u) << " and listed above (another `--seed` draws others); with 10 trials per class "
+        "one trial is 5 % of a sequence accuracy, so differences of one trial are within the draw (see the "
+        "control over other draws).\n";
+  if (ra.is_object() && has_number(ra, "min")) {
+    const double mn = get(ra, "min");
+    double other_lo = 2, other_hi = -1, max_turn = 0;
+    std::string turn_dof, turn_trial;
+    for (const auto& o : ra.value("other_trials", json::array())) {
+      other_lo = std::min(other_lo, get(o, "min"));
+      other_hi = std::max(other_hi, get(o, "min"));
+      for (const auto& t : o.value("worst_pair_largest_turns", json::array()))
+        if (get(t, "degrees") > max_turn)
+          max_turn = get(t, "degrees"), turn_dof = t.value("dof", std::string()), turn_trial = o.value("trial", std::string());
+    }
+    md << "* **Ratio (§3.1).** Our smallest r is " << fixed(mn, 3) << " (paper 0.94) and the median "
+       << fixed(get(ra, "median"), 3) << ". ";
+    if (other_hi >= 0)
+      md << "The smallest r depends strongly on the trial: " << fixed(other_lo, 3) << " to " << fixed(other_hi, 3)
+         << " in the other walking trials. ";
+    if (max_turn > 360)
+      md << "Where it is far below the paper's, a joint angle winds through whole turns in the data ("
+         << turn_dof << " changes by " << fixed(max_turn, 0) << "° between the two frames of " << turn_trial
+         << "): the straight line in angle space follows every turn, the geodesic does not, so the line is "
+            "much longer. ";
+    std::vector<std::string> near_one;
+    for (const auto& o : ra.value("other_trials", json::array()))
+      if (get(o, "min") >= 0.94) near_one.push_back(o.value("trial", std::string()));
+    if (!near_one.empty()) {
+      md << "The paper's \"all close to 1, smallest 0.94\" holds in ";
+      for (std::size_t i = 0; i < near_one.size(); ++i) md << (i ? ", " : "") << near_one[i];
+      md << ".";
+    }
+    md << "\n";
+  }
+  if (fc.is_object() && fc.contains("angle")) {
+    md << "* **First-component share (§3.2).** Medians " << pct(fc["angle"], "median") << " (angle) and "
+       << pct(fc["geodesic-approx"], "median") << " (geodesic-approx) against modes near 40 % and 80 % in the "
+          "paper; the direction and the significance agree (p = "
+       << sci(get(fc, "mann_whitney_p")) << "). Our set of trials is not the paper's (it used the whole CMU "
+          "database), and the trials here are down-sampled.\n";
+  }
   if (cl.is_object() && cl.contains("angle")) {
     const double a = get(cl["angle"], "sequence_accuracy"), g = get(cl["geodesic-approx"], "sequence_accuracy");
-    md << "* **Classification.** We measure " << fixed(100 * a, 0) << " % (angle) and " << fixed(100 * g, 0)
-       << " % (geodesic-approx) sequence accuracy against the paper's 90 % and 100 %. ";
-    if (cl1.is_object() && cl1.contains("angle")) {
-      md << "Within one person (subject " << cl1.value("subject", std::string()) << ") the same rule gives "
-         << fixed(100 * get(cl1["angle"], "frame_accuracy"), 0) << " % (angle) and "
-         << fixed(100 * get(cl1["geodesic-approx"], "frame_accuracy"), 0)
-         << " % (geodesic-approx) frame accuracy, against "
-         << fixed(100 * get(cl["angle"], "frame_accuracy"), 0) << " % and "
-         << fixed(100 * get(cl["geodesic-approx"], "frame_accuracy"), 0)
-         << " % across persons: the cross-person task mixes 'who moves' with 'how they move'.";
+    md << "* **Classification (§3.3).** We measure " << fixed(100 * a, 0) << " % (angle) and " << fixed(100 * g, 0)
+       << " % (geodesic-approx) sequence accuracy against the paper's 90 % and 100 %";
+    const json& wrong = cl["geodesic-approx"].value("misclassified_trials", json::array());
+    if (!wrong.empty()) md << " (geodesic-approx misclassifies " << list(wrong) << ")";
+    md << ". ";
+    if (cl1.is_object() && cl1.contains("angle"))
+      md << "Within one person (subject " << cl1.value("subject", std::string()) << ") the frame accuracies are "
+         << pct(cl1["angle"], "frame_accuracy") << " (angle) and " << pct(cl1["geodesic-approx"], "frame_accuracy")
+         << " (geodesic-approx), against " << pct(cl["angle"], "frame_accuracy") << " and "
+         << pct(cl["geodesic-approx"], "frame_accuracy")
+         << " across persons. Both tasks are easy for every measure (the majority-class baseline is "
+         << pct(cl["baseline"], "frame_accuracy") << " of the frames). ";
+    const json& ss_ = R.value("seed_sensitivity", json());
+    if (ss_.is_object() && ss_.contains("sequence_accuracy_geodesic_vs_angle")) {
+      const json& v = ss_["sequence_accuracy_geodesic_vs_angle"];
+      md << "Over " << ss_.value("seeds", json::array()).size() << " other draws of the trials, geodesic-approx "
+         << "has the higher sequence accuracy in " << v.value("higher", 0) << ", the same in " << v.value("equal", 0)
+         << " and the lower in " << v.value("lower", 0) << " (mean "
+         << pct(ss_["geodesic-approx"]["sequence_accuracy"], "mean") << " against "
+         << pct(ss_["angle"]["sequence_accuracy"], "mean") << " for angle).";
     }
     md << "\n";
   }
   if (cu.is_object() && cu.contains("angle")) {
-    md << "* **Clustering.** The paper does not say how its bandwidth was chosen; we search it so that exactly "
-          "two clusters result, on each task separately. Medoid-shift with two clusters splits a walk/run "
-          "pair by whatever structure is largest, which can be the phase of the gait cycle rather than the "
-          "activity; the baseline (all frames in one cluster) is "
-       << pct(cu["baseline"], "mean_accuracy") << ", so accuracies near it mean no walk/run separation.\n";
+    md << "* **Clustering (§3.4).** Mean accuracies " << pct(cu["angle"], "mean_accuracy") << " (angle) and "
+       << pct(cu["geodesic-approx"], "mean_accuracy") << " (geodesic-approx) against the paper's 60 % and 65 %; "
+          "but the walks have more frames than the runs, so putting all frames in one cluster already scores "
+       << pct(cu["baseline"], "mean_accuracy") << ". The balanced accuracies ("
+       << pct(cu["angle"], "mean_balanced_accuracy") << " and " << pct(cu["geodesic-approx"], "mean_balanced_accuracy")
+       << ") say how far each measure's two clusters follow walk/run at all. The paper does not say how its "
+          "bandwidth was chosen; ours is searched per task until exactly two clusters result "
+          "(bandwidth_for_clusters), the first such bandwidth found. The smaller cluster holds "
+       << pct(cu["geodesic-approx"], "mean_smaller_cluster_share") << " (geodesic-approx) and "
+       << pct(cu["angle"], "mean_smaller_cluster_share") << " (angle) of the frames on average, the smaller of the two trials "
+       << pct(json{{"x", 1 - get(cu["baseline"], "mean_accuracy")}}, "x")
+       << ": where the balanced accuracy is near 50 %, the two clusters cut across both trials instead of "
+          "separating them. We did not tune the "
+          "bandwidth rule towards the paper's numbers.\n";
   }
   md << "* **Down-sampling.** 12 Hz (every 10th frame from index 0) for §3.3/3.4 as in the paper; for 2c at most "
      << (fc.is_object() ? fc.value("max_frames", 0) : 0)
-     << " frames per trial (evenly strided), to keep all trials within the time budget.\n";
+     << " frames per trial (every k-th frame), to keep all trials within the time budget.\n";
   md << "* **Skeleton.** Cross-trial comparisons use one reference skeleton (see top). With each person's own "
         "skeleton, body size alone would separate persons under every position-based measure.\n\n";
 

@@ -80,12 +80,12 @@ nlohmann::json reproduce(const ReproduceOptions& options) {
     return r;
   };
 
-  results["ratio"] = step("ratio", "[1/6] ratio of geodesic to straight-line length (paper 3.1, fig. 3)",
+  results["ratio"] = step("ratio", "[1/7] ratio of geodesic to straight-line length (paper 3.1, fig. 3)",
                           [&] { return experiments::run_ratio(ctx); });
-  results["mds_two_persons"] = step("mds_two_persons", "[2/6] MDS of two persons' walks (paper 3.2, fig. 4a/b)",
+  results["mds_two_persons"] = step("mds_two_persons", "[2/7] MDS of two persons' walks (paper 3.2, fig. 4a/b)",
                                     [&] { return experiments::run_mds_two_persons(ctx); });
   results["mds_first_component"] =
-      step("mds_first_component", "[3/6] MDS first-component share of every trial (paper 3.2, fig. 4c)",
+      step("mds_first_component", "[3/7] MDS first-component share of every trial (paper 3.2, fig. 4c)",
            [&] { return experiments::run_mds_first_component(ctx); });
 
   // Experiments 3 and 4 share their trials and distance matrices.
@@ -121,20 +121,23 @@ nlohmann::json reproduce(const ReproduceOptions& options) {
   const int k = options.quick ? 4 : 10;
   {
     auto [cls, clu] = walk_run(experiments::select_walk_run(data.manifest(), options.seed, k, k), "",
-                               "[4/6] walk/run classification and clustering (paper 3.3, 3.4)");
+                               "[4/7] walk/run classification and clustering (paper 3.3, 3.4)");
     results["classification"] = cls;
     results["clustering"] = clu;
   }
   {
     auto [cls, clu] =
         walk_run(experiments::select_one_person(data.manifest(), options.seed, options.quick ? 3 : 10, 2),
-                 "_one_person", "[5/6] control: walks and runs of one person (not in the paper)");
+                 "_one_person", "[5/7] control: walks and runs of one person (not in the paper)");
     results["classification_one_person"] = cls;
     results["clustering_one_person"] = clu;
   }
 
-  results["mean_pose"] = step("mean_pose", "[6/6] mean pose of jumping jacks (paper fig. 1b)",
+  results["mean_pose"] = step("mean_pose", "[6/7] mean pose of jumping jacks (paper fig. 1b)",
                               [&] { return experiments::run_mean_pose(ctx); });
+  results["seed_sensitivity"] =
+      step("seed_sensitivity", "[7/7] control: classification and clustering on other trial draws (not in the paper)",
+           [&] { return experiments::run_seed_sensitivity(ctx, options.quick ? 2 : 10); });
 
   int loaded = 0;
   long loaded_frames = 0;

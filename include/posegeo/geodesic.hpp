@@ -27,14 +27,18 @@ struct GeodesicOptions {
   int segments = 10;          // N ≥ 1 (at most 1000000)
   bool limits = false;        // interior points inside [min(lo,θ₀,θ_N), max(hi,θ₀,θ_N)] per dof
   int max_iterations = 200;   // trust-region steps
-  double function_tolerance = 1e-12;  // relative decrease of E that counts as converged
-  double gradient_tolerance = 1e-12;
-  double parameter_tolerance = 1e-12;
+  // Converged when a step changes E by less than this fraction (Ceres' test).
+  // 1e-9 puts the length within ~1e-9 (relative) of the 1e-12 answer, in about
+  // two thirds of the iterations.
+  double function_tolerance = 1e-9;
+  double gradient_tolerance = 1e-12;  // max-norm of the (projected) gradient of E/2
+  double parameter_tolerance = 1e-12;  // step norm relative to ‖θ₁…θ_{N−1}‖
   GeodesicSolver solver = GeodesicSolver::BlockTridiagonal;
   CeresLinearSolver ceres_linear_solver = CeresLinearSolver::Auto;  // solver == Ceres only
   // BlockTridiagonal only: Newton steps on JᵀJ plus the curvature term Σ r·∇²F
-  // (quadratic convergence); false = Gauss–Newton, the steps Ceres takes.
-  bool exact_hessian = true;
+  // (fewer iterations on hard pairs, dearer ones); false = Gauss–Newton, the
+  // steps Ceres takes (the faster default on CMU pairs).
+  bool exact_hessian = false;
   // Checks the options; on failure writes the reason to *error (if given) and returns false.
   bool IsValid(std::string* error) const;
 };

@@ -197,6 +197,7 @@ def geodesic(
     limits: bool = False,
     line: bool = False,
     max_iterations: int = 200,
+    solver: str = "block-tridiagonal",
 ) -> tuple[FloatArray, dict[str, Union[float, int, bool, str]]]:
     """(curve (segments+1, dofs), report with length, line_length, ratio, energy, iterations,
     converged, seconds, status, ...)."""

@@ -85,13 +85,14 @@ py::array bvh_positions(const BvhMotion& b, py::object frame) {
 
 void init_io(py::module_& m) {
   // ---- Motion -------------------------------------------------------------
-  py::class_<Motion, std::shared_ptr<Motion>>(m, "Motion", R"doc(
+  py::class_<Motion, std::shared_ptr<Motion>> motion_cls(m, "Motion", R"doc(
 Joint angles of every frame of a motion, in radians (see :func:`load_amc`).
 
 ``theta`` (frames × dofs) and ``root`` (frames × 6) are views of the motion's own
 memory: no copy is made, and the arrays keep the motion alive.
-)doc")
-      .def(py::init([](const CArray& theta, std::optional<CArray> root, double fps, std::string source) {
+)doc");
+  motion_cls.attr("__module__") = "posegeo";
+  motion_cls.def(py::init([](const CArray& theta, std::optional<CArray> root, double fps, std::string source) {
              return make_motion(theta, std::move(root), fps, std::move(source));
            }),
            py::arg("theta"), py::arg("root") = py::none(), py::arg("fps") = 120.0, py::arg("source") = "",
@@ -212,11 +213,12 @@ at the origin with identity orientation.)doc");
       py::arg("path"), py::arg("skeleton"), py::arg("theta"));
 
   // ---- BVH ----------------------------------------------------------------
-  py::class_<BvhMotion, std::shared_ptr<BvhMotion>>(m, "BvhMotion", R"doc(
+  py::class_<BvhMotion, std::shared_ptr<BvhMotion>> bvh_cls(m, "BvhMotion", R"doc(
 A BVH file: its own skeleton (joints with offsets and channels, End Sites
 included, file order) and the channel values of every frame (see :func:`load_bvh`).
-)doc")
-      .def_readonly("source", &BvhMotion::source, "The file it was read from.")
+)doc");
+  bvh_cls.attr("__module__") = "posegeo";
+  bvh_cls.def_readonly("source", &BvhMotion::source, "The file it was read from.")
       .def_property_readonly(
           "names",
           [](const BvhMotion& b) {

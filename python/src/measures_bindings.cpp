@@ -35,6 +35,7 @@ py::dict report(const GeodesicSummary& g, int segments) {
   d["energy"] = g.energy;
   d["line_energy"] = g.line_energy;
   d["iterations"] = g.iterations;
+  d["successful_steps"] = g.successful_steps;
   d["converged"] = g.converged;
   d["status"] = g.status;
   d["message"] = g.message;
@@ -77,7 +78,7 @@ py::dict distances_of(const Skeleton& s, const CArray& a, const CArray& b, const
 }
 
 py::tuple geodesic_of(const Skeleton& s, const CArray& a, const CArray& b, int segments, bool limits, bool line,
-                      int max_iterations) {
+                      int max_iterations, const std::string& solver) {
   check_segments(segments);
   auto x = as_pose(a, s, "a");
   auto y = as_pose(b, s, "b");
@@ -85,6 +86,7 @@ py::tuple geodesic_of(const Skeleton& s, const CArray& a, const CArray& b, int s
   o.segments = segments;
   o.limits = limits;
   o.max_iterations = max_iterations;
+  o.solver = parse_geodesic_solver(solver);
   std::string why;
   if (!o.IsValid(&why)) value_error(why);
   Geodesic g;
@@ -191,7 +193,8 @@ Several measures at once: `metrics` is 'all' or a comma list of names; returns
 
   m.def("geodesic", &geodesic_of, py::arg("skeleton"), py::arg("a"), py::arg("b"), py::arg("segments") = 10,
         py::arg("limits") = false, py::arg("line") = false, py::arg("max_iterations") = 200,
-        R"doc(geodesic(skeleton, a, b, segments=10, limits=False, line=False, max_iterations=200) -> (curve, report)
+        py::arg("solver") = std::string(geodesic_solver_name(GeodesicOptions{}.solver)),
+        R"doc(geodesic(skeleton, a, b, segments=10, limits=False, line=False, max_iterations=200, solver='block-tridiagonal') -> (curve, report)
 
 The discrete geodesic θ₀…θ_N between poses `a` and `b` (N = `segments`): the
 curve with fixed ends minimising Σ‖F(θₙ₋₁) − F(θₙ)‖², started from the straight
@@ -199,10 +202,12 @@ line (trust region, Ceres; computed without the GIL).
 
 Returns `curve`, an (N+1) × dofs array (row 0 is `a`, row N is `b`), and a dict
 with the keys of the CLI's ``geodesic`` object: length, line_length, ratio,
-energy, iterations, converged, seconds, status (plus line_energy, message,
-segments). `limits` keeps the interior points inside the ASF joint limits
+energy, iterations, converged, seconds, status (plus line_energy,
+successful_steps, message, segments, curve). `limits` keeps the interior points inside the ASF joint limits
 (widened to the end poses). `line=True` returns the straight line as the curve
-(what ``posegeo geodesic --line`` writes); the report is still the geodesic's.)doc");
+(what ``posegeo geodesic --line`` writes); the report is still the geodesic's.
+`solver`: 'block-tridiagonal' (posegeo's own Levenberg–Marquardt, the default
+and the CLI's) or 'ceres' (the reference).)doc");
 
   m.def(
       "straight_line",

@@ -3,6 +3,10 @@
 
 PYBIND11_MODULE(_posegeo, m) {
   using namespace posegeo::python;
+  // Docstrings start with a numpy-style signature line of their own; the types
+  // are in _posegeo.pyi.
+  py::options options;
+  options.disable_function_signatures();
   m.doc() = "posegeo: spatial measures between human poses (compiled part; use the `posegeo` package).";
   m.attr("__version__") = POSEGEO_VERSION;
   // numpy is needed by every array argument; fail at import, not at first use.

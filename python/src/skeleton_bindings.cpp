@@ -53,15 +53,16 @@ std::string repr(const Skeleton& s) {
 }  // namespace
 
 void init_skeleton(py::module_& m) {
-  py::class_<Skeleton, std::shared_ptr<Skeleton>>(m, "Skeleton", R"doc(
+  py::class_<Skeleton, std::shared_ptr<Skeleton>> cls(m, "Skeleton", R"doc(
 An ASF kinematic skeleton (read-only), as loaded by :func:`load_asf`.
 
 Joint 0 is the root, joint b+1 is the END point of bone b (ASF ``:bonedata``
 order). A pose θ holds every non-root degree of freedom in radians: bones in
 ``:bonedata`` order, each bone's dofs in the order of its ``dof`` line (CMU: 56
 numbers). Lengths are in the ASF length unit (CMU: ``length 0.45``).
-)doc")
-      .def_property_readonly("name", [](const Skeleton& s) { return s.name; }, "The ASF ``:name``.")
+)doc");
+  cls.attr("__module__") = "posegeo";  // before any def, so signatures read posegeo.Skeleton
+  cls.def_property_readonly("name", [](const Skeleton& s) { return s.name; }, "The ASF ``:name``.")
       .def_property_readonly("source", [](const Skeleton& s) { return s.source; }, "The file it was read from.")
       .def_property_readonly("length_unit", [](const Skeleton& s) { return s.length_unit; },
                              "``:units length`` (CMU: 0.45; metres = value / 0.45 * 0.0254).")
@@ -86,7 +87,7 @@ numbers). Lengths are in the ASF length unit (CMU: ``length 0.45``).
       .def_property_readonly(
           "upper_limits", [](const Skeleton& s) { return copy_vector(s.upper_limits()); },
           "Upper joint limits per dof (dofs,), radians; +inf where the ASF gives none.")
-      .def("find_bone", &Skeleton::find_bone, py::arg("name"), "Index of the bone called `name`, -1 when absent.")
+      .def("find_bone", &Skeleton::find_bone, py::arg("name"), "find_bone(name) -> int\n\nIndex of the bone called `name`, -1 when absent.")
       .def("same_topology",
            [](const Skeleton& a, const Skeleton& b) {
              std::string why;
@@ -94,7 +95,7 @@ numbers). Lengths are in the ASF length unit (CMU: ``length 0.45``).
              return py::make_tuple(same, why);
            },
            py::arg("other"),
-           "(True, '') when `other` has the same bones (by name and parent) and dof layout, so that "
+           "same_topology(other) -> (bool, str)\n\n(True, '') when `other` has the same bones (by name and parent) and dof layout, so that "
            "motions can be read from one onto the other; (False, reason) otherwise.")
       .def("__repr__", &repr);
 }

@@ -192,7 +192,8 @@ def two_bone_fk(theta, root=None):
     pos, rot, dirs = [], [], []
     k = 0
     for name, parent, d, length, axis, axis_order, dofs in TWO_BONE_BONES:
-        C = euler(axis_order, np.radians(axis))
+        # `axis ax ay az ORDER`: the angles are about x, y, z, applied in ORDER.
+        C = euler(axis_order, np.radians([axis["xyz".index(c)] for c in axis_order]))
         M = euler(dofs, theta[k : k + len(dofs)])
         k += len(dofs)
         Rp, pp = (R0, p0) if parent < 0 else (rot[parent], pos[parent])

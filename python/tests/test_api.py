@@ -47,7 +47,9 @@ def test_stub_methods_exist():
         if isinstance(node, ast.ClassDef) and hasattr(posegeo, node.name):
             cls = getattr(posegeo, node.name)
             for item in node.body:
-                if isinstance(item, (ast.FunctionDef, ast.AnnAssign)):
+                if isinstance(item, ast.AnnAssign) and issubclass(cls, BaseException):
+                    assert hasattr(cls("m", "f", 1), item.target.id)  # instance attributes
+                elif isinstance(item, (ast.FunctionDef, ast.AnnAssign)):
                     name = item.name if isinstance(item, ast.FunctionDef) else item.target.id
                     assert hasattr(cls, name), f"{node.name}.{name}"
         elif isinstance(node, ast.FunctionDef):

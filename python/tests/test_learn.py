@@ -96,15 +96,18 @@ def numpy_medoid_shift(D, h):
 def test_medoid_shift(rng):
     centres = np.array([[0, 0], [10, 0], [0, 10]])
     X = np.vstack([c + rng.normal(size=(15, 2)) for c in centres])
-    X = X[rng.permutation(len(X))]
+    group = np.repeat([0, 1, 2], 15)
     D = euclidean(X)
-    for h in [0.5, 2.0, 4.0, 50.0]:
+    for h in [0.5, 2.0, 3.0, 4.0, 50.0]:
         labels, modes = posegeo.medoid_shift(D, h, return_modes=True)
         e_labels, e_modes = numpy_medoid_shift(D, h)
         np.testing.assert_array_equal(labels, e_labels)
         assert modes.tolist() == e_modes
         np.testing.assert_array_equal(posegeo.medoid_shift(D, h), labels)
-    assert len(set(posegeo.medoid_shift(D, 2.0))) == 3
+    # At a bandwidth near the blobs' spread, the clusters are the three blobs.
+    labels = posegeo.medoid_shift(D, 3.0)
+    assert len(set(labels)) == 3
+    assert all(len(set(labels[group == g])) == 1 for g in range(3))
     with pytest.raises(ValueError):
         posegeo.medoid_shift(D, 0.0)
 

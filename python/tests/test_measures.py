@@ -82,10 +82,20 @@ def test_geodesic_curve_and_report(two_bone, rng):
     assert r["energy"] <= r["line_energy"]
     assert r["ratio"] == pytest.approx(r["length"] / r["line_length"], rel=1e-14)
     assert r["length"] == posegeo.distance(two_bone, a, b, metric="geodesic", segments=8)
-    # Each interior point is where the energy is stationary: its gradient Jᵀ(2F_n − F_{n−1} − F_{n+1}) vanishes.
-    for n in range(1, 8):
-        grad = two_bone.jacobian(curve[n]).T @ (2 * P[n] - P[n - 1] - P[n + 1])
-        assert np.abs(grad).max() < 1e-6
+    # Interior points are where the energy is stationary: its gradient 2·Jᵀ(2F_n − F_{n−1} − F_{n+1})
+    # is (nearly) 0, far below its size on the straight line the solver started from.
+    def gradient(c):
+        Q = np.array([two_bone_fk(t)[0].ravel() for t in c])
+        return np.array([two_bone.jacobian(c[n]).T @ (2 * Q[n] - Q[n - 1] - Q[n + 1]) for n in range(1, len(c) - 1)])
+
+    assert np.abs(gradient(curve)).max() < 1e-4 * np.abs(gradient(posegeo.straight_line(a, b, 8))).max()
+
+    # Ceres, the reference solver, finds the same curve.
+    curve_c, rc = posegeo.geodesic(two_bone, a, b, segments=8, solver="ceres")
+    assert rc["length"] == pytest.approx(r["length"], rel=1e-7)
+    np.testing.assert_allclose(curve_c, curve, atol=1e-4)
+    with pytest.raises(ValueError, match="solver"):
+        posegeo.geodesic(two_bone, a, b, solver="nope")
 
     line, r2 = posegeo.geodesic(two_bone, a, b, segments=8, line=True)
     np.testing.assert_array_equal(line, posegeo.straight_line(a, b, 8))

@@ -57,7 +57,8 @@ std::string find_data_dir(const std::optional<std::string>& explicit_dir) {
 
 std::vector<ManifestEntry> read_manifest(const std::string& dir) {
   const std::string path = dir + "/manifest.tsv";
-  const std::string text = read_file(path);
+  const std::string data = read_file(path);
+  const std::string_view text = scan::strip_bom(data);
   scan::check_text(text, path);
   scan::Lines lines(text);
   std::string_view line;

@@ -73,7 +73,7 @@ inline std::string_view token_at(const char* p, const char* end) {
 class AmcParser {
  public:
   AmcParser(std::string_view text, const Skeleton& sk, const std::string& name)
-      : text_(text), sk_(sk), name_(name) {}
+      : text_(scan::strip_bom(text)), sk_(sk), name_(name) {}
   Motion run(double fps);
 
  private:

@@ -22,7 +22,8 @@ struct HierarchyLine {
 // hierarchy is a list of edges, checked with a union-find.
 class AsfParser {
  public:
-  AsfParser(std::string_view text, const std::string& name) : text_(text), lines_(text) {
+  AsfParser(std::string_view text, const std::string& name)
+      : text_(scan::strip_bom(text)), lines_(scan::strip_bom(text)) {
     sk_.source = name;
   }
   Skeleton run();

@@ -82,7 +82,10 @@ class TokenStream {
 
 class BvhParser {
  public:
-  BvhParser(std::string_view text, const std::string& name) : text_(text), ts_(text) { bvh_.source = name; }
+  BvhParser(std::string_view text, const std::string& name)
+      : text_(scan::strip_bom(text)), ts_(scan::strip_bom(text)) {
+    bvh_.source = name;
+  }
   BvhMotion run();
 
  private:
@@ -272,7 +275,7 @@ void BvhParser::motion() {
   if (have < frames)
     fail_at(line < 1 ? 1 : line, "file ends after " + std::to_string(have) + " of " + std::to_string(frames) + " frames");
   bvh_.values.resize(have, nc);
-  if (nc > 0) std::memcpy(bvh_.values.data(), values.data(), values.size() * sizeof(double));
+  if (!values.empty()) std::memcpy(bvh_.values.data(), values.data(), values.size() * sizeof(double));
 }
 
 BvhMotion BvhParser::run() {

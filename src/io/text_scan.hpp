@@ -40,6 +40,11 @@ class Tokens {
   std::string_view rest_;
 };
 
+// The text without a leading UTF-8 byte order mark (some editors write one).
+inline std::string_view strip_bom(std::string_view text) {
+  return text.substr(0, 3) == "\xEF\xBB\xBF" ? text.substr(3) : text;
+}
+
 // The line with leading/trailing whitespace removed.
 std::string_view trim(std::string_view s);
 bool iequals(std::string_view a, std::string_view b);

@@ -31,161 +31,94 @@ struct Scratch {
   }
 };
 
-// How a bone's frame starts, before its own dofs: C_b (the parent's R is the
-// identity in every pose-only pose), the parent's frame (K_b = I), or Q_parent·K_b.
-enum class Base { kFixed, kCopy, kProduct };
-
-inline Base base_of(const Bone& b) {
-  return b.fixed_parent ? Base::kFixed : b.K_identity ? Base::kCopy : Base::kProduct;
+// Q ← Q·R_a(θ): with (i, j) the two axes after a, column i becomes c·q_i + s·q_j
+// and column j becomes c·q_j − s·q_i.
+template <int W, int I, int J>
+[[gnu::always_inline]] inline void rotate_columns(double* __restrict Q, const double* __restrict s,
+                                                  const double* __restrict c) {
+  for (int r = 0; r < 3; ++r) {
+    double* qi = Q + (3 * I + r) * W;
+    double* qj = Q + (3 * J + r) * W;
+    for (int l = 0; l < W; ++l) {
+      const double a = qi[l], b = qj[l];
+      qi[l] = madd(c[l], a, s[l] * b);
+      qj[l] = madd(c[l], b, -(s[l] * a));
+    }
+  }
 }
 
-// One row x of Q ← x·R_a(θ): with (i, j) the two axes after a,
-// x_i' = c·x_i + s·x_j and x_j' = c·x_j − s·x_i.
-template <int A>
-[[gnu::always_inline]] inline void turn_row(double* x, double s, double c) {
-  constexpr int i = (A + 1) % 3, j = (A + 2) % 3;
-  const double a = x[i], b = x[j];
-  x[i] = madd(c, a, s * b);
-  x[j] = madd(c, b, -(s * a));
+template <int W>
+[[gnu::always_inline]] inline void rotate_columns(double* Q, Axis axis, const double* s, const double* c) {
+  switch (axis) {
+    case Axis::X: rotate_columns<W, 1, 2>(Q, s, c); break;
+    case Axis::Y: rotate_columns<W, 2, 0>(Q, s, c); break;
+    case Axis::Z: rotate_columns<W, 0, 1>(Q, s, c); break;
+  }
 }
 
 // v ← R_a(θ)·v: v_i' = c·v_i − s·v_j, v_j' = s·v_i + c·v_j.
-template <int A>
-[[gnu::always_inline]] inline void turn_vector(double* v, double s, double c) {
-  constexpr int i = (A + 1) % 3, j = (A + 2) % 3;
-  const double a = v[i], b = v[j];
-  v[i] = madd(c, a, -(s * b));
-  v[j] = madd(s, a, c * b);
-}
-
-// Everything one bone's step needs; arrays are [..][lane] with W lanes.
-struct BoneStep {
-  const double* C;   // C_b, column-major constants
-  const double* K;   // K_b, column-major constants
-  const double* Qp;  // parent frame
-  const double* s;   // sin of this bone's dofs, [dof][lane]
-  const double* c;
-  double* Q;         // this bone's frame
-  const double* P0;  // parent joint
-  double* P;         // this bone's end, or null when not wanted here
-  double* axes;      // world axes of this bone's dofs, [dof][xyz][lane] (kAxes)
-  double o[3];       // l_b·C_b⁻¹·d_b
-};
-
-template <int W, Base kBase>
-[[gnu::always_inline]] inline void load_base(const BoneStep& t, int r, int l, double* x) {
-  if constexpr (kBase == Base::kFixed) {
-    for (int c = 0; c < 3; ++c) x[c] = t.C[3 * c + r];
-  } else if constexpr (kBase == Base::kCopy) {
-    for (int c = 0; c < 3; ++c) x[c] = t.Qp[(3 * c + r) * W + l];
-  } else {
-    const double q0 = t.Qp[r * W + l], q1 = t.Qp[(3 + r) * W + l], q2 = t.Qp[(6 + r) * W + l];
-    for (int c = 0; c < 3; ++c) x[c] = madd(q2, t.K[3 * c + 2], madd(q1, t.K[3 * c + 1], q0 * t.K[3 * c]));
-  }
-}
-
-// The frame of a bone whose dof axes, in the order they are applied (last-listed
-// first, since Q = base·R_n·…·R_1), are Ax: row by row (x·R only mixes a row's
-// own entries), all in registers, and the end point from the same rows.
-template <int W, bool kAxes, Base kBase, int... Ax>
-[[gnu::always_inline]] inline void frame_rows(const BoneStep& t) {
-  constexpr int n = sizeof...(Ax);
-  for (int r = 0; r < 3; ++r) {
-    for (int l = 0; l < W; ++l) {
-      double x[3];
-      load_base<W, kBase>(t, r, l, x);
-      int k = n;
-      ((--k, turn_row<Ax>(x, t.s[k * W + l], t.c[k * W + l]),
-        // R_k turns about its own axis, so that column of base·R_n·…·R_k is
-        // the world axis of dof k.
-        kAxes ? void(t.axes[(3 * k + r) * W + l] = x[Ax]) : void()),
-       ...);
-      for (int c = 0; c < 3; ++c) t.Q[(3 * c + r) * W + l] = x[c];
-      if (t.P) t.P[r * W + l] = madd(x[2], t.o[2], madd(x[1], t.o[1], madd(x[0], t.o[0], t.P0[r * W + l])));
-    }
-  }
-}
-
-// A leaf's end point needs no frame: p = p_parent + base·(R_n·…·R_1·o); Ax in
-// dof order here (R_1 acts on o first).
-template <int W, Base kBase, int... Ax>
-[[gnu::always_inline]] inline void leaf_point(const BoneStep& t) {
+template <int W, int I, int J>
+[[gnu::always_inline]] inline void rotate_vector(double* __restrict v, const double* __restrict s,
+                                                 const double* __restrict c) {
+  double* vi = v + I * W;
+  double* vj = v + J * W;
   for (int l = 0; l < W; ++l) {
-    double v[3] = {t.o[0], t.o[1], t.o[2]};
-    int k = 0;
-    ((turn_vector<Ax>(v, t.s[k * W + l], t.c[k * W + l]), ++k), ...);
-    const double* A = kBase == Base::kFixed ? t.C : t.Qp;
-    const int stride = kBase == Base::kFixed ? 0 : 1;  // constants vs. lanes
-    if constexpr (kBase == Base::kProduct) {
-      double u[3];
-      for (int r = 0; r < 3; ++r) u[r] = madd(t.K[6 + r], v[2], madd(t.K[3 + r], v[1], t.K[r] * v[0]));
-      for (int r = 0; r < 3; ++r) v[r] = u[r];
-    }
-    const int w = kBase == Base::kFixed ? 1 : W;
-    for (int r = 0; r < 3; ++r)
-      t.P[r * W + l] = madd(A[(6 + r) * w + l * stride], v[2],
-                            madd(A[(3 + r) * w + l * stride], v[1], madd(A[r * w + l * stride], v[0], t.P0[r * W + l])));
+    const double a = vi[l], b = vj[l];
+    vi[l] = madd(c[l], a, -(s[l] * b));
+    vj[l] = madd(s[l], a, c[l] * b);
   }
 }
 
-// Picks the instance for a bone's dof axes (up to three, any order). kFrame: the
-// frame (and the end point when t.P); otherwise the leaf end point.
-template <int W, bool kAxes, bool kFrame, Base kBase, int... Ax>
-void bone_dispatch(const BoneStep& t, const Axis* dofs, int nd) {
-  constexpr int depth = sizeof...(Ax);
-  if (depth == nd) {
-    if constexpr (kFrame) frame_rows<W, kAxes, kBase, Ax...>(t);
-    else leaf_point<W, kBase, Ax...>(t);
-    return;
-  }
-  if constexpr (depth < 3) {
-    // Frames take the axes last-listed first, leaf points first-listed first.
-    switch (dofs[kFrame ? nd - 1 - depth : depth]) {
-      case Axis::X: return bone_dispatch<W, kAxes, kFrame, kBase, Ax..., 0>(t, dofs, nd);
-      case Axis::Y: return bone_dispatch<W, kAxes, kFrame, kBase, Ax..., 1>(t, dofs, nd);
-      case Axis::Z: return bone_dispatch<W, kAxes, kFrame, kBase, Ax..., 2>(t, dofs, nd);
-    }
+template <int W>
+[[gnu::always_inline]] inline void rotate_vector(double* v, Axis axis, const double* s, const double* c) {
+  switch (axis) {
+    case Axis::X: rotate_vector<W, 1, 2>(v, s, c); break;
+    case Axis::Y: rotate_vector<W, 2, 0>(v, s, c); break;
+    case Axis::Z: rotate_vector<W, 0, 1>(v, s, c); break;
   }
 }
 
-template <int W, bool kAxes, bool kFrame>
-inline void bone_step(const BoneStep& t, Base base, const Axis* dofs, int nd) {
-  switch (base) {
-    case Base::kFixed: return bone_dispatch<W, kAxes, kFrame, Base::kFixed>(t, dofs, nd);
-    case Base::kCopy: return bone_dispatch<W, kAxes, kFrame, Base::kCopy>(t, dofs, nd);
-    case Base::kProduct: return bone_dispatch<W, kAxes, kFrame, Base::kProduct>(t, dofs, nd);
+// out = A·K (A: lanes, K: constant, column-major).
+template <int W>
+[[gnu::always_inline]] inline void mul_const(const double* __restrict A, const Eigen::Matrix3d& K,
+                                             double* __restrict out) {
+  for (int col = 0; col < 3; ++col)
+    for (int r = 0; r < 3; ++r) {
+      const double k0 = K(0, col), k1 = K(1, col), k2 = K(2, col);
+      const double* a0 = A + r * W;
+      const double* a1 = A + (3 + r) * W;
+      const double* a2 = A + (6 + r) * W;
+      double* o = out + (3 * col + r) * W;
+      for (int l = 0; l < W; ++l) o[l] = madd(a2[l], k2, madd(a1[l], k1, a0[l] * k0));
+    }
+}
+
+// out = base + A·v (A, v, base: lanes).
+template <int W>
+[[gnu::always_inline]] inline void add_mul(const double* __restrict base, const double* __restrict A,
+                                           const double* __restrict v, double* __restrict out) {
+  for (int r = 0; r < 3; ++r) {
+    const double* a0 = A + r * W;
+    const double* a1 = A + (3 + r) * W;
+    const double* a2 = A + (6 + r) * W;
+    const double* b = base + r * W;
+    double* o = out + r * W;
+    for (int l = 0; l < W; ++l) o[l] = madd(a2[l], v[2 * W + l], madd(a1[l], v[W + l], madd(a0[l], v[l], b[l])));
   }
 }
 
-// Bones with more than three dofs (not in ASF files, but representable): one
-// elementary rotation at a time, through memory.
-template <int W, bool kAxes>
-void many_dofs_step(const BoneStep& t, Base base, const Axis* dofs, int nd, bool leaf) {
-  for (int r = 0; r < 3; ++r)
-    for (int l = 0; l < W; ++l) {
-      double x[3];
-      if (base == Base::kFixed) load_base<W, Base::kFixed>(t, r, l, x);
-      else if (base == Base::kCopy) load_base<W, Base::kCopy>(t, r, l, x);
-      else load_base<W, Base::kProduct>(t, r, l, x);
-      for (int c = 0; c < 3; ++c) t.Q[(3 * c + r) * W + l] = x[c];
-    }
-  for (int k = nd - 1; k >= 0; --k) {
-    const int a = static_cast<int>(dofs[k]), i = (a + 1) % 3, j = (a + 2) % 3;
-    for (int r = 0; r < 3; ++r)
-      for (int l = 0; l < W; ++l) {
-        double* qi = t.Q + (3 * i + r) * W;
-        double* qj = t.Q + (3 * j + r) * W;
-        const double s = t.s[k * W + l], c = t.c[k * W + l], x = qi[l], y = qj[l];
-        qi[l] = madd(c, x, s * y);
-        qj[l] = madd(c, y, -(s * x));
-        if (kAxes) t.axes[(3 * k + r) * W + l] = t.Q[(3 * a + r) * W + l];
-      }
+// out = base + A·v with a constant v.
+template <int W>
+[[gnu::always_inline]] inline void add_mul_const(const double* __restrict base, const double* __restrict A,
+                                                 const Eigen::Vector3d& v, double* __restrict out) {
+  for (int r = 0; r < 3; ++r) {
+    const double* a0 = A + r * W;
+    const double* a1 = A + (3 + r) * W;
+    const double* a2 = A + (6 + r) * W;
+    const double* b = base + r * W;
+    double* o = out + r * W;
+    for (int l = 0; l < W; ++l) o[l] = madd(a2[l], v[2], madd(a1[l], v[1], madd(a0[l], v[0], b[l])));
   }
-  (void)leaf;  // the end point from the frame, leaf or not
-  for (int r = 0; r < 3; ++r)
-    for (int l = 0; l < W; ++l)
-      t.P[r * W + l] = madd(t.Q[(6 + r) * W + l], t.o[2],
-                            madd(t.Q[(3 + r) * W + l], t.o[1], madd(t.Q[r * W + l], t.o[0], t.P0[r * W + l])));
 }
 
 // Sizes (in doubles) of the arrays fk_pass uses, per lane.
@@ -210,33 +143,59 @@ void fk_pass(const Skeleton& s, const double* __restrict sn, const double* __res
     const int b = s.order[i];
     const Bone& B = s.bones[b];
     const int nd = static_cast<int>(B.dofs.size());
+    const double* P0 = pos + 3 * W * (B.parent + 1);
+    double* P = pos + 3 * W * (b + 1);
+    const double* Qp = B.parent < 0 ? nullptr : frames + 9 * W * B.parent;
+    double* Q = frames + 9 * W * b;
     const bool leaf = s.subtree_end[i] == i + 1;
-    BoneStep t;
-    t.C = B.C.data();
-    t.K = B.K.data();
-    t.Qp = B.parent < 0 ? nullptr : frames + 9 * W * B.parent;
-    t.s = sn + B.dof_offset * W;
-    t.c = cs + B.dof_offset * W;
-    t.Q = frames + 9 * W * b;
-    t.P0 = pos + 3 * W * (B.parent + 1);
-    t.P = pos + 3 * W * (b + 1);
-    t.axes = kAxes ? axes + 3 * W * B.dof_offset : nullptr;
-    for (int r = 0; r < 3; ++r) t.o[r] = B.length * B.local_direction[r];
-    const Base base = base_of(B);
-    if (nd > 3) {
-      many_dofs_step<W, kAxes>(t, base, B.dofs.data(), nd, leaf);
-      continue;
+    const double* sb = sn + B.dof_offset * W;
+    const double* cb = cs + B.dof_offset * W;
+
+    if (!leaf || kAxes || kAllFrames) {
+      // Q = Q_parent·K·R_n·…·R_1, right-multiplied from the last dof to the first.
+      if (B.fixed_parent) {
+        for (int e = 0; e < 9; ++e)
+          for (int l = 0; l < W; ++l) Q[e * W + l] = B.C.data()[e];
+      } else if (B.K_identity) {
+        for (int e = 0; e < 9 * W; ++e) Q[e] = Qp[e];
+      } else {
+        mul_const<W>(Qp, B.K, Q);
+      }
+      for (int k = nd - 1; k >= 0; --k) {
+        rotate_columns<W>(Q, B.dofs[k], sb + k * W, cb + k * W);
+        if constexpr (kAxes) {
+          // R_k turns about its own axis, so that column of Q_parent·K·R_n·…·R_k
+          // is the world axis of dof k.
+          const double* col = Q + 3 * W * static_cast<int>(B.dofs[k]);
+          double* w = axes + 3 * W * (B.dof_offset + k);
+          for (int e = 0; e < 3 * W; ++e) w[e] = col[e];
+        }
+      }
     }
+    const Eigen::Vector3d offset = B.length * B.local_direction;
     if (!leaf) {
-      bone_step<W, kAxes, true>(t, base, B.dofs.data(), nd);
+      add_mul_const<W>(P0, Q, offset, P);
       continue;
     }
-    if (kAxes || kAllFrames) {
-      BoneStep f = t;
-      f.P = nullptr;
-      bone_step<W, kAxes, true>(f, base, B.dofs.data(), nd);
+    // Leaf: p = p_parent + Q_parent·K·(R_n·…·R_1·offset).
+    alignas(64) double v[3 * W];
+    for (int r = 0; r < 3; ++r)
+      for (int l = 0; l < W; ++l) v[r * W + l] = offset[r];
+    for (int k = 0; k < nd; ++k) rotate_vector<W>(v, B.dofs[k], sb + k * W, cb + k * W);
+    if (B.fixed_parent) {
+      for (int r = 0; r < 3; ++r)
+        for (int l = 0; l < W; ++l)
+          P[r * W + l] = madd(B.C(r, 2), v[2 * W + l], madd(B.C(r, 1), v[W + l], madd(B.C(r, 0), v[l], P0[r * W + l])));
+      continue;
     }
-    bone_step<W, false, false>(t, base, B.dofs.data(), nd);
+    if (!B.K_identity) {
+      alignas(64) double u[3 * W];
+      for (int r = 0; r < 3; ++r)
+        for (int l = 0; l < W; ++l)
+          u[r * W + l] = madd(B.K(r, 2), v[2 * W + l], madd(B.K(r, 1), v[W + l], B.K(r, 0) * v[l]));
+      for (int e = 0; e < 3 * W; ++e) v[e] = u[e];
+    }
+    add_mul<W>(P0, Qp, v, P);
   }
 }
 

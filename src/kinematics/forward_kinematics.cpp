@@ -11,8 +11,10 @@ namespace {
 
 using detail::Scratch;
 
-// Lanes of the batch pass: one AVX-512 register per quantity.
-constexpr int kBatchLanes = 8;
+// Poses per batch pass: two AVX-512 registers per quantity, so that two
+// independent chains of operations hide each other's latency (16 measured
+// 25% faster than 8, and 32 no better).
+constexpr int kBatchLanes = 16;
 
 thread_local Scratch scratch;
 

@@ -38,9 +38,27 @@ PoseAxes pose_axes(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& t
   return {pos, axes};
 }
 
-inline Eigen::Vector3d cross_offset(const double* w, const double* p, const double* ps) {
-  const double d0 = p[0] - ps[0], d1 = p[1] - ps[1], d2 = p[2] - ps[2];
-  return {w[1] * d2 - w[2] * d1, w[2] * d0 - w[0] * d2, w[0] * d1 - w[1] * d0};
+// Calls f(j, k, c0, c1, c2) with (c0, c1, c2) = w_k × (p_j − p_s) for every nonzero
+// block of J: per bone, each joint of its subtree once, then each of its dofs.
+template <class F>
+inline void for_each_block(const Skeleton& s, const PoseAxes& pa, F&& f) {
+  const int n = s.num_bones();
+  for (int i = 0; i < n; ++i) {
+    const Bone& B = s.bones[s.order[i]];
+    const int nd = static_cast<int>(B.dofs.size());
+    if (nd == 0) continue;
+    const double* ps = pa.pos + 3 * (B.parent + 1);
+    const double* w = pa.axes + 3 * B.dof_offset;
+    for (int m = i; m < s.subtree_end[i]; ++m) {
+      const int j = s.order[m] + 1;
+      const double* p = pa.pos + 3 * j;
+      const double d0 = p[0] - ps[0], d1 = p[1] - ps[1], d2 = p[2] - ps[2];
+      for (int k = 0; k < nd; ++k) {
+        const double* a = w + 3 * k;
+        f(j, B.dof_offset + k, a[1] * d2 - a[2] * d1, a[2] * d0 - a[0] * d2, a[0] * d1 - a[1] * d0);
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -51,20 +69,14 @@ void jacobian(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta,
   if (J.rows() != 3 * s.joints() || J.cols() != s.dofs)
     throw std::invalid_argument("jacobian: J must be 3·joints × dofs");
   J.setZero();
-  const int n = s.num_bones();
-  for (int i = 0; i < n; ++i) {
-    const Bone& B = s.bones[s.order[i]];
-    const double* ps = pa.pos + 3 * (B.parent + 1);
-    for (std::size_t k = 0; k < B.dofs.size(); ++k) {
-      const int dof = B.dof_offset + static_cast<int>(k);
-      const double* w = pa.axes + 3 * dof;
-      auto col = J.col(dof);
-      for (int m = i; m < s.subtree_end[i]; ++m) {
-        const int j = s.order[m] + 1;
-        col.segment<3>(3 * j) = cross_offset(w, pa.pos + 3 * j, ps);
-      }
-    }
-  }
+  double* const data = J.data();
+  const Eigen::Index ld = J.outerStride();
+  for_each_block(s, pa, [&](int j, int k, double c0, double c1, double c2) {
+    double* e = data + k * ld + 3 * j;
+    e[0] = c0;
+    e[1] = c1;
+    e[2] = c2;
+  });
   if (F) {
     F->resize(3 * s.joints());
     std::copy(pa.pos, pa.pos + 3 * s.joints(), F->data());
@@ -92,18 +104,14 @@ Eigen::MatrixXd metric_tensor(const Skeleton& s, const Eigen::Ref<const Eigen::V
 double metric_trace(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta) {
   // trace(JᵀJ) = ‖J‖_F², summed over J's nonzero entries only.
   const PoseAxes pa = pose_axes(s, theta, "metric_trace");
-  double sum = 0;
-  const int n = s.num_bones();
-  for (int i = 0; i < n; ++i) {
-    const Bone& B = s.bones[s.order[i]];
-    const double* ps = pa.pos + 3 * (B.parent + 1);
-    for (std::size_t k = 0; k < B.dofs.size(); ++k) {
-      const double* w = pa.axes + 3 * (B.dof_offset + static_cast<int>(k));
-      for (int m = i; m < s.subtree_end[i]; ++m)
-        sum += cross_offset(w, pa.pos + 3 * (s.order[m] + 1), ps).squaredNorm();
-    }
-  }
-  return sum;
+  // Three partial sums: one long chain of dependent additions would set the pace.
+  double sum[3] = {0, 0, 0};
+  for_each_block(s, pa, [&](int, int, double c0, double c1, double c2) {
+    sum[0] = detail::madd(c0, c0, sum[0]);
+    sum[1] = detail::madd(c1, c1, sum[1]);
+    sum[2] = detail::madd(c2, c2, sum[2]);
+  });
+  return (sum[0] + sum[1]) + sum[2];
 }
 
 }  // namespace posegeo

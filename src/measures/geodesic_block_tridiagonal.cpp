@@ -1,16 +1,20 @@
 // The geodesic by posegeo's own trust-region solver: Ceres' Levenberg–Marquardt
 // (the same radius rule, Jacobi-scaled Marquardt diagonal and stopping tests)
-// on two structures Ceres cannot see:
+// on structures Ceres cannot see:
 //  - pose-only F splits over the root's child subtrees (the root is fixed, so a
 //    leg's joints depend on the leg's dofs alone): E is a sum of independent
 //    energies and the normal equations are block diagonal over those subtrees;
 //  - per subtree, the Hessian is block tridiagonal in n (diagonal blocks
 //    2·JₙᵀJₙ [+ Sₙ], off-diagonal −JₙᵀJₙ₊₁), factorised by a block Cholesky
-//    (Eigen LLT on dofs × dofs blocks) in O(N·dofs³) instead of O((N·dofs)³).
+//    (Eigen LLT on dofs × dofs blocks) in O(N·dofs³) instead of O((N·dofs)³);
+//  - J itself is sparse: a joint moves with the dofs on its path to the root
+//    only, so the products are sums over row groups (RowGroup) of small ones.
 // With exact_hessian, Sₙ = Σ r·∇²F (geodesic_curvature.hpp) makes the steps
-// Newton steps: Gauss–Newton converges only linearly here (the residuals, the
+// Newton steps (Gauss–Newton converges only linearly here: the residuals, the
 // curve's chords, do not vanish at the solution); a step whose damped Newton
 // matrix is not positive definite falls back to Gauss–Newton.
+// With bounds, the steps are projected-Newton steps (find_active_bounds).
+//
 // Eigen must not spread these small products over OpenMP threads (this layer is
 // built with -fopenmp): callers parallelise over pairs, and one thread per solve
 // keeps the bits independent of the thread count.
@@ -20,9 +24,10 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
-#include <cstdio>  // DEVONLY
-#include <cstdlib>  // DEVONLY
 #include <cmath>
+#include <cstdio>   // DEVONLY
+#include <cstdlib>  // DEVONLY
+#include <iterator>
 #include <vector>
 
 #include "geodesic_curvature.hpp"
@@ -38,18 +43,87 @@ constexpr double kMinDiagonal = 1e-6, kMaxDiagonal = 1e32;
 constexpr double kMinRelativeDecrease = 1e-3;
 constexpr int kMaxConsecutiveInvalidSteps = 5;
 
-// One subtree of the root that has dofs: its dofs and the rows of F (3 per joint) they move.
-struct Component {
-  std::vector<int> dofs, rows;
-  // Per interior pose (index n − 1): J restricted to rows × dofs; the Gauss–Newton
-  // diagonal block 2JᵀJ and the curvature block S (lower triangles); the
-  // off-diagonal −JₙᵀJₙ₊₁; the factor workspace; gradient, step and J·step.
-  std::vector<Eigen::MatrixXd> J, A, S, B, L, C;
-  std::vector<Eigen::VectorXd> g, x, Jx;
-  // With bounds: 1 where a variable is free, 0 where it sits on a bound that the
-  // gradient pushes it against (held fixed in the step, as in projected Newton).
-  std::vector<Eigen::VectorXd> free;
+// Rows of J that only some of a subtree's dofs move: the joints of a chain of
+// bones between two branchings depend on the dofs of the bones from the root to
+// the chain's end alone (a chain joins the one above it where that is cheaper).
+struct RowGroup {
+  std::vector<int> rows, cols;       // rows of F and dofs of θ (global indices)
+  std::vector<int> local;            // cols as indices into the subtree's dofs, ascending
+  std::vector<Eigen::MatrixXd> J;    // per interior pose: J(rows, cols)
+  std::vector<Eigen::VectorXd> Jx;   // per interior pose: J·x for the x at hand
+  Eigen::MatrixXd product;           // cols × cols
+  Eigen::VectorXd in, out, u;        // cols-, cols-, rows-sized scratch
 };
+
+// One subtree of the root that has dofs.
+struct Component {
+  std::vector<int> dofs;  // ascending
+  std::vector<RowGroup> groups;
+  // Per interior pose (index n − 1): the Gauss–Newton diagonal block 2JᵀJ and the
+  // curvature block S (lower triangles), the off-diagonal −JₙᵀJₙ₊₁, the factor
+  // workspace L and Lᵢ⁻¹Bᵢ; gradient Jᵀr, step, H·v.
+  std::vector<Eigen::MatrixXd> A, S, B, L, C;
+  std::vector<Eigen::VectorXd> g, x, Hv;
+  // With bounds: 1 where a variable is free, 0 where it is held, and the held ones' steps.
+  std::vector<Eigen::VectorXd> free, fixed;
+};
+
+// Chains of bones between branchings, each with the dofs on its path from the
+// root; a chain joins its parent chain when the bigger products cost less than
+// a separate group (kGroupCost, in multiply-adds, stands for a group's overhead).
+std::vector<RowGroup> row_groups(const Skeleton& s, const std::vector<bool>& in) {
+  constexpr double kGroupCost = 2000;
+  const int nb = s.num_bones();
+  std::vector<int> children(nb, 0), chain(nb, -1), chain_parent;
+  for (int b = 0; b < nb; ++b)
+    if (s.bones[b].parent >= 0) ++children[s.bones[b].parent];
+  std::vector<std::vector<int>> chain_bones;
+  for (int b : s.order) {  // parents first
+    if (!in[b]) continue;
+    const int p = s.bones[b].parent;
+    if (p < 0 || children[p] >= 2) {
+      chain[b] = static_cast<int>(chain_bones.size());
+      chain_bones.emplace_back();
+      chain_parent.push_back(p < 0 ? -1 : chain[p]);
+    } else {
+      chain[b] = chain[p];
+    }
+    chain_bones[chain[b]].push_back(b);
+  }
+  const int nc = static_cast<int>(chain_bones.size());
+  std::vector<std::vector<int>> rows(nc), cols(nc);
+  for (int c = 0; c < nc; ++c) {
+    for (int b : chain_bones[c])
+      for (int r = 0; r < 3; ++r) rows[c].push_back(3 * (b + 1) + r);
+    for (int b = chain_bones[c].back(); b >= 0; b = s.bones[b].parent)
+      for (std::size_t q = 0; q < s.bones[b].dofs.size(); ++q)
+        cols[c].push_back(s.bones[b].dof_offset + static_cast<int>(q));
+    std::sort(cols[c].begin(), cols[c].end());
+  }
+  // Deepest chains first, so a chain's merged children are in it when it is judged.
+  std::vector<bool> merged(nc, false);
+  for (int c = nc - 1; c >= 0; --c) {
+    const int p = chain_parent[c];
+    if (p < 0) continue;
+    std::vector<int> joined;
+    std::set_union(cols[p].begin(), cols[p].end(), cols[c].begin(), cols[c].end(), std::back_inserter(joined));
+    const double u = joined.size(), rp = rows[p].size(), rc = rows[c].size();
+    const double cp = cols[p].size(), cc = cols[c].size();
+    if (rp * (u * u - cp * cp) + rc * (u * u - cc * cc) > kGroupCost) continue;
+    rows[p].insert(rows[p].end(), rows[c].begin(), rows[c].end());
+    cols[p] = std::move(joined);
+    merged[c] = true;
+  }
+  std::vector<RowGroup> out;
+  for (int c = 0; c < nc; ++c) {
+    if (merged[c] || cols[c].empty()) continue;  // a chain without dofs above it does not move
+    RowGroup g;
+    g.rows = std::move(rows[c]);
+    g.cols = std::move(cols[c]);
+    out.push_back(std::move(g));
+  }
+  return out;
+}
 
 std::vector<Component> split_at_root(const Skeleton& s) {
   const int nb = s.num_bones();
@@ -59,16 +133,20 @@ std::vector<Component> split_at_root(const Skeleton& s) {
   for (int b = 0; b < nb; ++b) {
     if (top[b] != b) continue;
     Component c;
+    std::vector<bool> in(nb, false);
     for (int k = 0; k < nb; ++k) {
       if (top[k] != b) continue;
-      for (int r = 0; r < 3; ++r) c.rows.push_back(3 * (k + 1) + r);
+      in[k] = true;
       for (std::size_t q = 0; q < s.bones[k].dofs.size(); ++q)
         c.dofs.push_back(s.bones[k].dof_offset + static_cast<int>(q));
     }
-    if (!c.dofs.empty()) {
-      std::sort(c.dofs.begin(), c.dofs.end());
-      out.push_back(std::move(c));
-    }
+    if (c.dofs.empty()) continue;
+    std::sort(c.dofs.begin(), c.dofs.end());
+    c.groups = row_groups(s, in);
+    for (RowGroup& g : c.groups)
+      for (int k : g.cols)
+        g.local.push_back(static_cast<int>(std::lower_bound(c.dofs.begin(), c.dofs.end(), k) - c.dofs.begin()));
+    out.push_back(std::move(c));
   }
   return out;
 }
@@ -76,22 +154,26 @@ std::vector<Component> split_at_root(const Skeleton& s) {
 class Solver {
  public:
   explicit Solver(const GeodesicProblem& p)
-      : p_(p), s_(p.skeleton), X_(p.curve), N_(static_cast<int>(p.curve.rows()) - 1), m_(3 * s_.joints()),
-        newton_(p.options.exact_hessian), curvature_(s_) {
+      : p_(p), s_(p.skeleton), X_(p.curve), N_(static_cast<int>(p.curve.rows()) - 1), K_(N_ - 1),
+        m_(3 * s_.joints()), newton_(p.options.exact_hessian), bounded_(p.lower != nullptr), curvature_(s_) {
     comps_ = split_at_root(s_);
-    const int K = N_ - 1;
     for (Component& c : comps_) {
-      const int d = static_cast<int>(c.dofs.size()), rows = static_cast<int>(c.rows.size());
-      c.J.assign(K, Eigen::MatrixXd(rows, d));
-      c.A.assign(K, Eigen::MatrixXd(d, d));
-      if (newton_) c.S.assign(K, Eigen::MatrixXd(d, d));
-      c.L.assign(K, Eigen::MatrixXd(d, d));
-      c.B.assign(std::max(K - 1, 0), Eigen::MatrixXd(d, d));
-      c.C.assign(std::max(K - 1, 0), Eigen::MatrixXd(d, d));
-      c.g.assign(K, Eigen::VectorXd(d));
-      c.x.assign(K, Eigen::VectorXd(d));
-      c.Jx.assign(K, Eigen::VectorXd(rows));
-      c.free.assign(K, Eigen::VectorXd::Ones(d));
+      const int d = static_cast<int>(c.dofs.size());
+      for (auto* v : {&c.A, &c.L}) v->assign(K_, Eigen::MatrixXd(d, d));
+      if (newton_) c.S.assign(K_, Eigen::MatrixXd(d, d));
+      for (auto* v : {&c.B, &c.C}) v->assign(std::max(K_ - 1, 0), Eigen::MatrixXd(d, d));
+      for (auto* v : {&c.g, &c.x, &c.Hv}) v->assign(K_, Eigen::VectorXd(d));
+      c.free.assign(K_, Eigen::VectorXd::Ones(d));
+      c.fixed.assign(K_, Eigen::VectorXd::Zero(d));
+      for (RowGroup& g : c.groups) {
+        const int rows = static_cast<int>(g.rows.size()), cols = static_cast<int>(g.cols.size());
+        g.J.assign(K_, Eigen::MatrixXd(rows, cols));
+        g.Jx.assign(K_, Eigen::VectorXd(rows));
+        g.product.resize(cols, cols);
+        g.in.resize(cols);
+        g.out.resize(cols);
+        g.u.resize(rows);
+      }
     }
     F_.assign(N_ + 1, Eigen::VectorXd(m_));
     Fc_.assign(N_ + 1, Eigen::VectorXd(m_));
@@ -112,13 +194,18 @@ class Solver {
     evaluate_derivatives();
     double cost = cost_of(F_);
     if (gradient_max_norm() <= o.gradient_tolerance) return done(r, "Gradient tolerance reached.");
+    static const int dev_reuse = std::getenv("PG_REUSE") ? std::atoi(std::getenv("PG_REUSE")) : 0;  // DEVONLY
+    const int max_reuse = (bounded_ || newton_) ? 0 : dev_reuse;
     double radius = kInitialRadius, decrease_factor = 2.0;
-    int invalid_in_a_row = 0;
+    int invalid_in_a_row = 0, reused = 0;
+    bool factor_current = false;  // L, C factorise the H + μD of this point and radius
+    bool may_reuse = false;       // L, C factorise an earlier point's: a step from them may be tried
     double x_norm = X_.middleRows(1, N_ - 1).norm();
     auto reject = [&] {
       ++r.iterations;
       radius /= decrease_factor;
       decrease_factor *= 2;
+      factor_current = false;
     };
     while (true) {
       if (r.iterations >= o.max_iterations) {
@@ -128,10 +215,23 @@ class Solver {
       }
       if (radius < kMinRadius) return done(r, "Minimum trust region radius reached.");
       const double mu = 1.0 / radius;
-      if (p_.lower) find_active_bounds();
-      bool with_curvature = newton_, valid = solve_step(mu, with_curvature);
-      if (!valid && with_curvature) valid = solve_step(mu, with_curvature = false);
+      const bool stale = may_reuse && !factor_current;
+      bool with_curvature = newton_ && !stale;
+      bool valid;
+      if (stale) {
+        valid = substitute_all();
+      } else {
+        if (!assembled_) assemble();
+        if (bounded_) find_active_bounds(mu);
+        valid = solve_step(mu, with_curvature);
+        if (!valid && with_curvature) valid = solve_step(mu, with_curvature = false);
+        factor_current = valid && !with_curvature;
+      }
       if (!valid) {
+        if (stale) {  // try again with a fresh factorisation
+          may_reuse = false;
+          continue;
+        }
         if (++invalid_in_a_row >= kMaxConsecutiveInvalidSteps) {
           r.status = "failed";
           r.message = "Too many consecutive invalid steps.";
@@ -146,6 +246,11 @@ class Solver {
       // is a rejected step (a smaller one clips less).
       const double model_change = model_cost_change(with_curvature);
       if (!(model_change > 0)) {
+        if (stale) {
+          ++r.iterations;
+          may_reuse = false;
+          continue;
+        }
         reject();
         continue;
       }
@@ -154,15 +259,13 @@ class Solver {
         return done(r, "Parameter tolerance reached.");
       for (int n = 1; n < N_; ++n) forward_kinematics(s_, candidate_.row(n).transpose(), Fc_[n]);
       const double new_cost = cost_of(Fc_);
-      if (!std::isfinite(new_cost)) {
-        reject();
-        continue;
-      }
       const double change = cost - new_cost;
-      if (std::abs(change) <= o.function_tolerance * cost) return done(r, "Function tolerance reached.");
-      const double rho = change / model_change;
+      if (std::isfinite(new_cost) && std::abs(change) <= o.function_tolerance * cost)
+        return done(r, "Function tolerance reached.");
+      const double rho = std::isfinite(new_cost) ? change / model_change : -1.0;
       if (std::getenv("POSEGEO_TRACE"))  // DEVONLY
-        std::fprintf(stderr, "it %d cost %.15e change %.3e model %.3e rho %.4f radius %.3e curv %d\n", r.iterations, cost, change, model_change, rho, radius, int(with_curvature));
+        std::fprintf(stderr, "it %d cost %.15e change %.3e model %.3e rho %.4f radius %.3e stale %d\n", r.iterations,
+                     cost, change, model_change, rho, radius, int(stale));
       if (rho > kMinRelativeDecrease) {
         ++r.iterations;
         ++r.successful_steps;
@@ -172,7 +275,14 @@ class Solver {
         radius = std::min(kMaxRadius, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
         decrease_factor = 2.0;
         evaluate_derivatives();
+        // The factor in hand may serve the next step while the model keeps proving good.
+        reused = stale ? reused + 1 : 0;
+        may_reuse = rho > 0.75 && reused < max_reuse && (factor_current || stale);
+        factor_current = false;
         if (gradient_max_norm() <= o.gradient_tolerance) return done(r, "Gradient tolerance reached.");
+      } else if (stale) {
+        ++r.iterations;  // a stale step failed: the next one is fresh, the radius stays
+        may_reuse = false;
       } else {
         reject();
       }
@@ -194,30 +304,55 @@ class Solver {
     return 0.5 * e;
   }
 
-  // At X: F and J of every interior pose, the Hessian blocks and the gradient Jᵀr.
+  // At X: F and J of every interior pose (by row group), the gradient Jᵀr and,
+  // with exact_hessian, the curvature blocks. With rₙ = F(θₙ₋₁) − F(θₙ) the
+  // gradient at pose n is Jₙᵀ(rₙ₊₁ − rₙ) = Jₙᵀwₙ, wₙ = 2Fₙ − Fₙ₋₁ − Fₙ₊₁.
   void evaluate_derivatives() {
-    const int K = N_ - 1;
     for (int n = 1; n < N_; ++n) {
       jacobian(s_, X_.row(n).transpose(), Jfull_, &F_[n]);
-      for (Component& c : comps_) c.J[n - 1] = Jfull_(c.rows, c.dofs);
+      for (Component& c : comps_)
+        for (RowGroup& g : c.groups) g.J[n - 1] = Jfull_(g.rows, g.cols);
     }
-    // With rₙ = F(θₙ₋₁) − F(θₙ), the gradient at pose n is Jₙᵀ(rₙ₊₁ − rₙ) = Jₙᵀwₙ,
-    // wₙ = 2Fₙ − Fₙ₋₁ − Fₙ₊₁, and the curvature block is S(wₙ).
     for (int n = 1; n < N_; ++n) {
       w_ = 2.0 * F_[n] - F_[n - 1] - F_[n + 1];
-      for (Component& c : comps_) c.g[n - 1].noalias() = c.J[n - 1].transpose() * w_(c.rows);
+      for (Component& c : comps_) {
+        c.g[n - 1].setZero();
+        for (RowGroup& g : c.groups) {
+          g.u = w_(g.rows);
+          g.out.noalias() = g.J[n - 1].transpose() * g.u;
+          for (std::size_t a = 0; a < g.local.size(); ++a) c.g[n - 1][g.local[a]] += g.out[a];
+        }
+      }
       if (newton_) {
         curvature_.compute(X_.row(n).transpose(), F_[n], w_, Sfull_);
         for (Component& c : comps_) c.S[n - 1] = Sfull_(c.dofs, c.dofs);
       }
     }
+    assembled_ = false;
+  }
+
+  // Aᵢ = 2JᵢᵀJᵢ (lower triangle) and Bᵢ = −JᵢᵀJᵢ₊₁, group by group.
+  void assemble() {
     for (Component& c : comps_) {
-      for (int i = 0; i < K; ++i) {
+      for (int i = 0; i < K_; ++i) {
         c.A[i].setZero();
-        c.A[i].selfadjointView<Eigen::Lower>().rankUpdate(c.J[i].transpose(), 2.0);
-        if (i + 1 < K) c.B[i].noalias() = -c.J[i].transpose() * c.J[i + 1];
+        if (i + 1 < K_) c.B[i].setZero();
+        for (RowGroup& g : c.groups) {
+          const auto& lc = g.local;
+          const int n = static_cast<int>(lc.size());
+          g.product.setZero();
+          g.product.selfadjointView<Eigen::Lower>().rankUpdate(g.J[i].transpose(), 2.0);
+          for (int b = 0; b < n; ++b)
+            for (int a = b; a < n; ++a) c.A[i](lc[a], lc[b]) += g.product(a, b);
+          if (i + 1 < K_) {
+            g.product.noalias() = g.J[i].transpose() * g.J[i + 1];
+            for (int b = 0; b < n; ++b)
+              for (int a = 0; a < n; ++a) c.B[i](lc[a], lc[b]) -= g.product(a, b);
+          }
+        }
       }
     }
+    assembled_ = true;
   }
 
   // Ceres' test: ‖x − Π(x − g)‖∞, Π the projection onto the box.
@@ -233,17 +368,37 @@ class Solver {
     return worst;
   }
 
-  // ε-active set: on (or within kActive of) a bound with −g pointing outside it.
-  void find_active_bounds() {
-    constexpr double kActive = 1e-10;
+  // Projected Newton (Bertsekas 1982): a variable within ε of a bound that −g
+  // pushes it against is held out of the Newton system and moves by the scaled
+  // gradient step −g/h instead (h its damped Gauss–Newton diagonal), which the
+  // projection turns into "onto the bound". ε = min(kMaxActive, the largest such
+  // scaled projected-gradient step), so the set settles as the solver converges.
+  void find_active_bounds(double mu) {
+    constexpr double kMaxActive = 1e-2;
+    double eps = 0;
     for (Component& c : comps_)
-      for (int n = 1; n < N_; ++n)
+      for (int i = 0; i < K_; ++i)
         for (std::size_t q = 0; q < c.dofs.size(); ++q) {
           const int k = c.dofs[q];
-          const double x = X_(n, k), g = c.g[n - 1][q];
-          const bool held = (g > 0 && x - (*p_.lower)[k] <= kActive) || (g < 0 && (*p_.upper)[k] - x <= kActive);
-          c.free[n - 1][q] = held ? 0.0 : 1.0;
+          const double x = X_(i + 1, k);
+          eps = std::max(eps, std::abs(x - project(k, x - c.g[i][q] / diagonal(c, i, q, mu))));
         }
+    eps = std::min(eps, kMaxActive);
+    for (Component& c : comps_)
+      for (int i = 0; i < K_; ++i)
+        for (std::size_t q = 0; q < c.dofs.size(); ++q) {
+          const int k = c.dofs[q];
+          const double x = X_(i + 1, k), g = c.g[i][q];
+          const bool held = (g > 0 && x - (*p_.lower)[k] <= eps) || (g < 0 && (*p_.upper)[k] - x <= eps);
+          c.free[i][q] = held ? 0.0 : 1.0;
+        }
+  }
+
+  // The Gauss–Newton diagonal plus Ceres' Jacobi-scaled Marquardt damping
+  // μ·max(‖colₖ‖², min_diagonal·(1 + ‖colₖ‖)²): always > 0.
+  double diagonal(const Component& c, int i, std::size_t q, double mu) const {
+    const double a = c.A[i](q, q), col = std::sqrt(a);
+    return a + mu * std::min(std::max(a, kMinDiagonal * (1 + col) * (1 + col)), kMaxDiagonal);
   }
 
   double project(int k, double v) const {
@@ -252,43 +407,90 @@ class Solver {
     return v;
   }
 
-  // (H + μ·D) x = −Jᵀr per subtree by block-tridiagonal Cholesky, H = JᵀJ [+ S];
-  // D is Ceres' Jacobi-scaled Marquardt diagonal max(‖colₖ‖², min_diagonal·(1 + ‖colₖ‖)²).
+  // (H + μ·D) x = −Jᵀr per subtree by block-tridiagonal Cholesky, H = JᵀJ [+ S].
   bool solve_step(double mu, bool with_curvature) {
-    const int K = N_ - 1;
+    for (Component& c : comps_)
+      if (!solve_component(c, mu, with_curvature)) return false;
+    return true;
+  }
+
+  // The step from the factorisation in hand, for the current gradient.
+  bool substitute_all() {
     for (Component& c : comps_) {
-      const int d = static_cast<int>(c.dofs.size());
-      for (int i = 0; i < K; ++i) {
-        Eigen::MatrixXd& S = c.L[i];
-        S.triangularView<Eigen::Lower>() = c.A[i];
-        if (with_curvature) S.triangularView<Eigen::Lower>() += c.S[i];
-        for (int q = 0; q < d; ++q) {
-          const double a = c.A[i](q, q), col = std::sqrt(a);
-          S(q, q) += mu * std::min(std::max(a, kMinDiagonal * (1 + col) * (1 + col)), kMaxDiagonal);
-        }
-        if (p_.lower) hold_fixed(S, c.free[i]);
-        if (i > 0) S.selfadjointView<Eigen::Lower>().rankUpdate(c.C[i - 1].transpose(), -1.0);
-        Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(S);
-        if (llt.info() != Eigen::Success) return false;
-        if (i + 1 < K) {
-          c.C[i] = c.B[i];
-          if (p_.lower) c.C[i] = c.free[i].asDiagonal() * c.C[i] * c.free[i + 1].asDiagonal();
-          S.triangularView<Eigen::Lower>().solveInPlace(c.C[i]);
-        }
-      }
-      // Forward: yᵢ = Lᵢ⁻¹(−gᵢ − Cᵢ₋₁ᵀyᵢ₋₁); back: xᵢ = Lᵢ⁻ᵀ(yᵢ − Cᵢxᵢ₊₁).
-      for (int i = 0; i < K; ++i) {
-        c.x[i] = -c.g[i];
-        if (p_.lower) c.x[i].array() *= c.free[i].array();
-        if (i > 0) c.x[i].noalias() -= c.C[i - 1].transpose() * c.x[i - 1];
-        c.L[i].triangularView<Eigen::Lower>().solveInPlace(c.x[i]);
-      }
-      for (int i = K - 1; i >= 0; --i) {
-        if (i + 1 < K) c.x[i].noalias() -= c.C[i] * c.x[i + 1];
-        c.L[i].triangularView<Eigen::Lower>().transpose().solveInPlace(c.x[i]);
-      }
-      for (int i = 0; i < K; ++i)
+      for (int i = 0; i < K_; ++i) c.x[i] = -c.g[i];
+      substitute(c);
+      for (int i = 0; i < K_; ++i)
         if (!c.x[i].allFinite()) return false;
+    }
+    return true;
+  }
+
+  // With bounds the held variables' steps are known: they move to the right-hand
+  // side, −g_F − H_FB·x_B, and the free ones solve the rest. A free variable whose
+  // step would cross its bound is then held too, landing on the bound, and the
+  // free ones are solved again: the step is the model's minimiser on that face.
+  bool solve_component(Component& c, double mu, bool with_curvature) {
+    constexpr int kMaxPasses = 8;
+    const int d = static_cast<int>(c.dofs.size());
+    bool any_held = false;
+    if (bounded_)
+      for (int i = 0; i < K_; ++i)
+        for (int q = 0; q < d; ++q) {
+          const int k = c.dofs[q];
+          const double x = X_(i + 1, k);
+          c.fixed[i][q] = c.free[i][q] != 0 ? 0.0 : project(k, x - c.g[i][q] / diagonal(c, i, q, mu)) - x;
+          any_held |= c.free[i][q] == 0;
+        }
+    for (int pass = 0;; ++pass) {
+      if (!factor(c, mu, with_curvature)) return false;
+      for (int i = 0; i < K_; ++i) c.x[i] = -c.g[i];
+      if (any_held) {
+        hessian_times(c, c.fixed, with_curvature);
+        for (int i = 0; i < K_; ++i) c.x[i] -= c.Hv[i];
+      }
+      if (bounded_)
+        for (int i = 0; i < K_; ++i) c.x[i].array() *= c.free[i].array();
+      substitute(c);
+      if (!bounded_) break;
+      bool crossed = false;
+      for (int i = 0; i < K_; ++i)
+        for (int q = 0; q < d; ++q) {
+          if (c.free[i][q] == 0) {
+            c.x[i][q] = c.fixed[i][q];
+            continue;
+          }
+          const int k = c.dofs[q];
+          const double x = X_(i + 1, k), v = x + c.x[i][q], to = project(k, v);
+          if (to != v && pass < kMaxPasses) {
+            c.free[i][q] = 0;
+            c.fixed[i][q] = to - x;
+            crossed = any_held = true;
+          }
+        }
+      if (!crossed) break;
+    }
+    for (int i = 0; i < K_; ++i)
+      if (!c.x[i].allFinite()) return false;
+    return true;
+  }
+
+  // Block Cholesky of H + μ·D, held variables' rows and columns replaced by the identity's.
+  bool factor(Component& c, double mu, bool with_curvature) {
+    const int d = static_cast<int>(c.dofs.size());
+    for (int i = 0; i < K_; ++i) {
+      Eigen::MatrixXd& S = c.L[i];
+      S.triangularView<Eigen::Lower>() = c.A[i];
+      if (with_curvature) S.triangularView<Eigen::Lower>() += c.S[i];
+      for (int q = 0; q < d; ++q) S(q, q) += diagonal(c, i, q, mu) - c.A[i](q, q);
+      if (bounded_) hold_fixed(S, c.free[i]);
+      if (i > 0) S.selfadjointView<Eigen::Lower>().rankUpdate(c.C[i - 1].transpose(), -1.0);
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(S);
+      if (llt.info() != Eigen::Success) return false;
+      if (i + 1 < K_) {
+        c.C[i] = c.B[i];
+        if (bounded_) c.C[i] = c.free[i].asDiagonal() * c.C[i] * c.free[i + 1].asDiagonal();
+        S.triangularView<Eigen::Lower>().solveInPlace(c.C[i]);
+      }
     }
     return true;
   }
@@ -301,6 +503,43 @@ class Solver {
       S.row(q).head(q).setZero();
       S.col(q).tail(d - q).setZero();
       S(q, q) = 1.0;
+    }
+  }
+
+  // x ← (LLᵀ)⁻¹x. Forward: yᵢ = Lᵢ⁻¹(xᵢ − Cᵢ₋₁ᵀyᵢ₋₁); back: xᵢ = Lᵢ⁻ᵀ(yᵢ − Cᵢxᵢ₊₁).
+  void substitute(Component& c) {
+    for (int i = 0; i < K_; ++i) {
+      if (i > 0) c.x[i].noalias() -= c.C[i - 1].transpose() * c.x[i - 1];
+      c.L[i].triangularView<Eigen::Lower>().solveInPlace(c.x[i]);
+    }
+    for (int i = K_ - 1; i >= 0; --i) {
+      if (i + 1 < K_) c.x[i].noalias() -= c.C[i] * c.x[i + 1];
+      c.L[i].triangularView<Eigen::Lower>().transpose().solveInPlace(c.x[i]);
+    }
+  }
+
+  // g.Jx[i] = Jᵢ·v[i] for every row group of c.
+  void jacobian_times(Component& c, const std::vector<Eigen::VectorXd>& v) {
+    for (RowGroup& g : c.groups)
+      for (int i = 0; i < K_; ++i) {
+        g.in = v[i](g.local);
+        g.Jx[i].noalias() = g.J[i] * g.in;
+      }
+  }
+
+  // c.Hv = (JᵀJ [+ S])·v: (JᵀJv)ᵢ = Jᵢᵀ(2Jᵢvᵢ − Jᵢ₋₁vᵢ₋₁ − Jᵢ₊₁vᵢ₊₁).
+  void hessian_times(Component& c, const std::vector<Eigen::VectorXd>& v, bool with_curvature) {
+    jacobian_times(c, v);
+    for (int i = 0; i < K_; ++i) {
+      c.Hv[i].setZero();
+      for (RowGroup& g : c.groups) {
+        g.u = 2 * g.Jx[i];
+        if (i > 0) g.u -= g.Jx[i - 1];
+        if (i + 1 < K_) g.u -= g.Jx[i + 1];
+        g.out.noalias() = g.J[i].transpose() * g.u;
+        for (std::size_t a = 0; a < g.local.size(); ++a) c.Hv[i][g.local[a]] += g.out[a];
+      }
+      if (with_curvature) c.Hv[i].noalias() += c.S[i].selfadjointView<Eigen::Lower>() * v[i];
     }
   }
 
@@ -319,17 +558,18 @@ class Solver {
   // Decrease of the quadratic model gᵀδ + ½(‖J·δ‖² [+ Σ δₙᵀSₙδₙ]) along the taken step δ.
   double model_cost_change(bool with_curvature) {
     double lin = 0, quad = 0;
-    const int K = N_ - 1;
     for (Component& c : comps_) {
-      for (int i = 0; i < K; ++i) {
+      for (int i = 0; i < K_; ++i) {
         c.x[i] = delta_.row(i + 1)(c.dofs).transpose();
         lin += c.g[i].dot(c.x[i]);
-        c.Jx[i].noalias() = c.J[i] * c.x[i];
         if (with_curvature) quad += c.x[i].dot(c.S[i].selfadjointView<Eigen::Lower>() * c.x[i]);
       }
       // J·δ on segment n is Jₙ₋₁δₙ₋₁ − Jₙδₙ (the ends do not move).
-      quad += c.Jx[0].squaredNorm() + c.Jx[K - 1].squaredNorm();
-      for (int i = 1; i < K; ++i) quad += (c.Jx[i - 1] - c.Jx[i]).squaredNorm();
+      jacobian_times(c, c.x);
+      for (const RowGroup& g : c.groups) {
+        quad += g.Jx[0].squaredNorm() + g.Jx[K_ - 1].squaredNorm();
+        for (int i = 1; i < K_; ++i) quad += (g.Jx[i - 1] - g.Jx[i]).squaredNorm();
+      }
     }
     return -(lin + 0.5 * quad);
   }
@@ -337,14 +577,15 @@ class Solver {
   const GeodesicProblem& p_;
   const Skeleton& s_;
   RowMatrixXd& X_;
-  const int N_, m_;
-  const bool newton_;
+  const int N_, K_, m_;
+  const bool newton_, bounded_;
   CurvatureTerm curvature_;
   std::vector<Component> comps_;
   std::vector<Eigen::VectorXd> F_, Fc_;
   Eigen::MatrixXd Jfull_, Sfull_;
   RowMatrixXd candidate_, delta_;
   Eigen::VectorXd w_;
+  bool assembled_ = false;  // A and B belong to the current J
 };
 
 }  // namespace

@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "pairwise_kernels.hpp"
+#include "pairwise_scratch.hpp"
 #include "pairwise_simd.hpp"
 #include "pairwise_tiles.hpp"
 
@@ -97,8 +99,9 @@ LineFlops line_flops(const LinePlan& p) {
 namespace {
 
 // Q ← Q·R_a(θ): with (i, j) the two axes after a, q_i' = c·q_i + s·q_j, q_j' = c·q_j − s·q_i.
+// Q is a local array indexed by constants only, so it lives in registers.
 template <int I, int J>
-POSEGEO_INLINE void rotate_columns(vd* __restrict Q, vd c, vd s) {
+POSEGEO_INLINE void rotate_columns(vd (&Q)[9], vd c, vd s) {
   for (int r = 0; r < 3; ++r) {
     const vd a = Q[3 * I + r], b = Q[3 * J + r];
     Q[3 * I + r] = c * a + s * b;
@@ -106,7 +109,7 @@ POSEGEO_INLINE void rotate_columns(vd* __restrict Q, vd c, vd s) {
   }
 }
 
-POSEGEO_INLINE void rotate_columns(vd* Q, Axis axis, vd c, vd s) {
+POSEGEO_INLINE void rotate_columns(vd (&Q)[9], Axis axis, vd c, vd s) {
   switch (axis) {
     case Axis::X: rotate_columns<1, 2>(Q, c, s); break;
     case Axis::Y: rotate_columns<2, 0>(Q, c, s); break;
@@ -116,18 +119,26 @@ POSEGEO_INLINE void rotate_columns(vd* Q, Axis axis, vd c, vd s) {
 
 // v ← R_a(θ)·v: v_i' = c·v_i − s·v_j, v_j' = s·v_i + c·v_j.
 template <int I, int J>
-POSEGEO_INLINE void rotate_vector(vd* v, vd c, vd s) {
+POSEGEO_INLINE void rotate_vector(vd (&v)[3], vd c, vd s) {
   const vd a = v[I], b = v[J];
   v[I] = c * a - s * b;
   v[J] = s * a + c * b;
 }
 
-POSEGEO_INLINE void rotate_vector(vd* v, Axis axis, vd c, vd s) {
+POSEGEO_INLINE void rotate_vector(vd (&v)[3], Axis axis, vd c, vd s) {
   switch (axis) {
     case Axis::X: rotate_vector<1, 2>(v, c, s); break;
     case Axis::Y: rotate_vector<2, 0>(v, c, s); break;
     case Axis::Z: rotate_vector<0, 1>(v, c, s); break;
   }
+}
+
+// p = base + A·v, A column-major (lanes or constants).
+template <class M, class V>
+POSEGEO_INLINE void add_mul(const vd* base, const M& A, const V& v, vd& p0, vd& p1, vd& p2) {
+  p0 = A[6] * v[2] + (A[3] * v[1] + (A[0] * v[0] + base[0]));
+  p1 = A[7] * v[2] + (A[4] * v[1] + (A[1] * v[0] + base[1]));
+  p2 = A[8] * v[2] + (A[5] * v[1] + (A[2] * v[0] + base[2]));
 }
 
 // One forward-kinematics pass over the lanes. cs: [dof][cos, sin]; frames:
@@ -139,17 +150,17 @@ POSEGEO_INLINE void rotate_vector(vd* v, Axis axis, vd c, vd s) {
   vd sx = splat(0.0), sy = splat(0.0), sz = splat(0.0);
   for (const LineStep& st : p.steps) {
     const vd* P0 = pos + 3 * st.parent_joint;
-    vd* P = pos + 3 * st.joint;
     const vd* t = cs + 2 * st.dof0;
     vd p0, p1, p2;
     if (!st.leaf) {
-      vd* Q = frames + 9 * st.slot;
+      // Q = Q_parent·K·R_n·…·R_1 in registers, right-multiplied from the last dof to the first.
+      vd Q[9];
       const vd* Qp = frames + 9 * st.parent_slot;
       switch (st.frame) {
-        case LineStep::Frame::kAlias: break;
         case LineStep::Frame::kFixed:
           for (int e = 0; e < 9; ++e) Q[e] = splat(st.C[e]);
           break;
+        case LineStep::Frame::kAlias:
         case LineStep::Frame::kCopy:
           for (int e = 0; e < 9; ++e) Q[e] = Qp[e];
           break;
@@ -160,19 +171,18 @@ POSEGEO_INLINE void rotate_vector(vd* v, Axis axis, vd c, vd s) {
           break;
       }
       for (int k = st.ndof - 1; k >= 0; --k) rotate_columns(Q, st.axis[k], t[2 * k], t[2 * k + 1]);
-      p0 = Q[6] * st.offset[2] + (Q[3] * st.offset[1] + (Q[0] * st.offset[0] + P0[0]));
-      p1 = Q[7] * st.offset[2] + (Q[4] * st.offset[1] + (Q[1] * st.offset[0] + P0[1]));
-      p2 = Q[8] * st.offset[2] + (Q[5] * st.offset[1] + (Q[2] * st.offset[0] + P0[2]));
+      if (st.frame != LineStep::Frame::kAlias) {
+        vd* out = frames + 9 * st.slot;
+        for (int e = 0; e < 9; ++e) out[e] = Q[e];
+      }
+      add_mul(P0, Q, st.offset, p0, p1, p2);
     } else {
       // Leaf: p = p_parent + Q_parent·K·(R_n·…·R_1·offset).
       const double* o = st.ndof == 0 ? st.offset_K : st.offset;
       vd v[3] = {splat(o[0]), splat(o[1]), splat(o[2])};
       for (int k = 0; k < st.ndof; ++k) rotate_vector(v, st.axis[k], t[2 * k], t[2 * k + 1]);
       if (st.parent_fixed) {
-        const double* C = st.C;
-        p0 = C[6] * v[2] + (C[3] * v[1] + (C[0] * v[0] + P0[0]));
-        p1 = C[7] * v[2] + (C[4] * v[1] + (C[1] * v[0] + P0[1]));
-        p2 = C[8] * v[2] + (C[5] * v[1] + (C[2] * v[0] + P0[2]));
+        add_mul(P0, st.C, v, p0, p1, p2);
       } else {
         if (!st.K_identity && st.ndof > 0) {
           const double* K = st.K;
@@ -181,12 +191,10 @@ POSEGEO_INLINE void rotate_vector(vd* v, Axis axis, vd c, vd s) {
           const vd u2 = K[8] * v[2] + (K[5] * v[1] + K[2] * v[0]);
           v[0] = u0, v[1] = u1, v[2] = u2;
         }
-        const vd* Qp = frames + 9 * st.parent_slot;
-        p0 = Qp[6] * v[2] + (Qp[3] * v[1] + (Qp[0] * v[0] + P0[0]));
-        p1 = Qp[7] * v[2] + (Qp[4] * v[1] + (Qp[1] * v[0] + P0[1]));
-        p2 = Qp[8] * v[2] + (Qp[5] * v[1] + (Qp[2] * v[0] + P0[2]));
+        add_mul(P0, frames + 9 * st.parent_slot, v, p0, p1, p2);
       }
     }
+    vd* P = pos + 3 * st.joint;
     P[0] = p0, P[1] = p1, P[2] = p2;
     const vd* Pp = prev + 3 * st.joint;
     const vd dx = p0 - Pp[0], dy = p1 - Pp[1], dz = p2 - Pp[2];
@@ -198,17 +206,6 @@ POSEGEO_INLINE void rotate_vector(vd* v, Axis axis, vd c, vd s) {
 }
 
 constexpr int kAnchor = 16;  // interior points between fresh sincos evaluations
-
-// Per-pose tables of one pose set, in both layouts: transposed [item][pose]
-// (padded, for lanes) and row-major [pose][item] (for the broadcast pose).
-struct PoseTables {
-  std::ptrdiff_t poses = 0, ld = 0;
-  int dofs = 0, fdims = 0;
-  std::vector<double> th_t, cs_t;  // [dof][pose], [dof][cos, sin][pose]
-  std::vector<double> f_t;          // [3·moving][pose]
-  std::vector<double> cs_r, f_r;    // [pose][dof][cos, sin], [pose][3·moving]
-  const RowMatrixXd* theta = nullptr;
-};
 
 struct Work {
   std::vector<vd> cs, d, th0, dth, frames, pos[2];
@@ -225,67 +222,80 @@ struct Work {
   }
 };
 
-PoseTables make_tables(const LinePlan& p, const RowMatrixXd& theta, Work& w) {
-  PoseTables t;
-  t.theta = &theta;
-  t.poses = theta.rows();
-  t.ld = round_up(std::max<std::ptrdiff_t>(t.poses, 1), W);
-  t.dofs = p.dofs;
-  t.fdims = 3 * static_cast<int>(p.moving.size());
-  t.th_t.resize(t.dofs * t.ld);
-  t.cs_t.resize(2 * t.dofs * t.ld);
-  t.f_t.resize(t.fdims * t.ld);
-  t.cs_r.resize(2 * t.dofs * t.poses);
-  t.f_r.resize(t.fdims * t.poses);
-  for (std::ptrdiff_t g = 0; g < t.ld; g += W) {
-    // Lanes past the end repeat the last pose.
-    for (int k = 0; k < t.dofs; ++k) {
-      vd x;
-      for (int l = 0; l < W; ++l) x[l] = theta(std::min<std::ptrdiff_t>(g + l, t.poses - 1), k);
-      vd s, c;
-      vsincos(x, s, c);
-      store(&t.th_t[k * t.ld + g], x);
-      store(&t.cs_t[(2 * k) * t.ld + g], c);
-      store(&t.cs_t[(2 * k + 1) * t.ld + g], s);
-      w.cs[2 * k] = c;
-      w.cs[2 * k + 1] = s;
+// Per-pose tables of one pose set, in both layouts: transposed [item][pose]
+// (padded, for lanes) and row-major [pose][item] (for the broadcast pose).
+struct PoseTables {
+  const Rows& theta;
+  std::ptrdiff_t poses, ld;
+  int dofs, fdims;
+  ScratchBuffer th_t, cs_t;  // [dof][pose], [dof][cos, sin][pose]
+  ScratchBuffer f_t;         // [3·moving][pose]
+  ScratchBuffer cs_r, f_r;   // [pose][dof][cos, sin], [pose][3·moving]
+
+  PoseTables(const LinePlan& p, const Rows& th, Work& w)
+      : theta(th),
+        poses(th.rows()),
+        ld(round_up(std::max<std::ptrdiff_t>(poses, 1), W)),
+        dofs(p.dofs),
+        fdims(3 * static_cast<int>(p.moving.size())),
+        th_t(dofs * ld),
+        cs_t(2 * dofs * ld),
+        f_t(fdims * ld),
+        cs_r(2 * dofs * poses),
+        f_r(fdims * poses) {
+    for (std::ptrdiff_t g = 0; g < ld; g += W) {
+      // Lanes past the end repeat the last pose.
+      for (int k = 0; k < dofs; ++k) {
+        vd x;
+        for (int l = 0; l < W; ++l) x[l] = theta(std::min<std::ptrdiff_t>(g + l, poses - 1), k);
+        vd s, c;
+        vsincos(x, s, c);
+        store(&th_t[k * ld + g], x);
+        store(&cs_t[(2 * k) * ld + g], c);
+        store(&cs_t[(2 * k + 1) * ld + g], s);
+        w.cs[2 * k] = c;
+        w.cs[2 * k + 1] = s;
+      }
+      fk_pass(p, w.cs.data(), w.frames.data(), w.pos[0].data(), w.pos[1].data());
+      for (std::size_t m = 0; m < p.moving.size(); ++m)
+        for (int e = 0; e < 3; ++e) store(&f_t[(3 * m + e) * ld + g], w.pos[0][3 * p.moving[m] + e]);
     }
-    fk_pass(p, w.cs.data(), w.frames.data(), w.pos[0].data(), w.pos[1].data());
-    for (std::size_t m = 0; m < p.moving.size(); ++m)
-      for (int e = 0; e < 3; ++e) store(&t.f_t[(3 * m + e) * t.ld + g], w.pos[0][3 * p.moving[m] + e]);
+    for (std::ptrdiff_t i = 0; i < poses; ++i) {
+      for (int k = 0; k < 2 * dofs; ++k) cs_r[i * 2 * dofs + k] = cs_t[k * ld + i];
+      for (int k = 0; k < fdims; ++k) f_r[i * fdims + k] = f_t[k * ld + i];
+    }
   }
-  for (std::ptrdiff_t i = 0; i < t.poses; ++i) {
-    for (int k = 0; k < 2 * t.dofs; ++k) t.cs_r[i * 2 * t.dofs + k] = t.cs_t[k * t.ld + i];
-    for (int k = 0; k < t.fdims; ++k) t.f_r[i * t.fdims + k] = t.f_t[k * t.ld + i];
-  }
-  return t;
-}
+};
 
 // Lengths of the lines between lane poses rb… (table L) and pose c (table B).
-vd line_group(const LinePlan& p, Work& w, const PoseTables& L, std::ptrdiff_t rb, const PoseTables& B,
-              std::ptrdiff_t c, int N) {
+[[gnu::noinline]] vd line_group(const LinePlan& p, Work& w, const PoseTables& L, std::ptrdiff_t rb,
+                                const PoseTables& B, std::ptrdiff_t c, int N) {
   const int D = p.dofs;
   // Each lane's line starts at the lexicographically smaller pose (m: at c).
   vi m;
-  const double* thc = B.theta->data() + c * B.theta->outerStride();
+  const double* thc = B.theta.data() + c * B.theta.outerStride();
   for (int l = 0; l < W; ++l) {
     const std::ptrdiff_t r = std::min<std::ptrdiff_t>(rb + l, L.poses - 1);
-    m[l] = lex_less(thc, L.theta->data() + r * L.theta->outerStride(), D) ? -1 : 0;
+    m[l] = lex_less(thc, L.theta.data() + r * L.theta.outerStride(), D) ? -1 : 0;
   }
   const double* csc = &B.cs_r[c * 2 * D];
+  const double inv_n = 1.0 / N;
+  vi slow = vi{} & 0;
   for (int k = 0; k < D; ++k) {
     const vd tr = load(&L.th_t[k * L.ld + rb]), tc = splat(thc[k]);
     const vd t0 = select(m, tc, tr), t1 = select(m, tr, tc);
     const vd dt = t1 - t0;
     w.th0[k] = t0;
     w.dth[k] = dt;
-    vd s, co;
-    vsincos(dt / static_cast<double>(N), s, co);
-    w.d[2 * k] = co;
-    w.d[2 * k + 1] = s;
+    const vd delta = dt * inv_n;
+    slow |= sincos_slow_lanes(delta);
+    vsincos_fast(delta, w.d[2 * k + 1], w.d[2 * k]);
     w.cs[2 * k] = select(m, splat(csc[2 * k]), load(&L.cs_t[(2 * k) * L.ld + rb]));
     w.cs[2 * k + 1] = select(m, splat(csc[2 * k + 1]), load(&L.cs_t[(2 * k + 1) * L.ld + rb]));
   }
+  if (any(slow)) [[unlikely]]
+    for (int k = 0; k < D; ++k) sincos_fix(w.dth[k] * inv_n, slow, w.d[2 * k + 1], w.d[2 * k]);
+
   const double* fc = &B.f_r[c * B.fdims];
   vd* prev = w.pos[0].data();
   vd* cur = w.pos[1].data();
@@ -324,21 +334,19 @@ vd line_group(const LinePlan& p, Work& w, const PoseTables& L, std::ptrdiff_t rb
 
 }  // namespace
 
-void line_distances(const Skeleton& s, const RowMatrixXd& a, const RowMatrixXd* b, int segments,
-                    const KernelRun& run) {
+void line_distances(const Skeleton& s, const Rows& a, const Rows* b, int segments, const KernelRun& run) {
   const Shape sh{a.rows(), b ? b->rows() : a.rows(), b == nullptr, run.out};
   if (sh.rows == 0 || sh.cols == 0) return;
   const LinePlan plan = make_line_plan(s);
   Work w0(plan);
-  const PoseTables ta = make_tables(plan, a, w0);
-  const PoseTables tb = b ? make_tables(plan, *b, w0) : PoseTables();
-  const PoseTables& tc = b ? tb : ta;
+  const PoseTables ta(plan, a, w0);
+  const std::optional<PoseTables> tb = b ? std::optional<PoseTables>(std::in_place, plan, *b, w0) : std::nullopt;
+  const PoseTables& tc = b ? *tb : ta;
 
   zero_diagonal(sh);
   // Tasks: output columns, the longest first (symmetric: column c has c pairs).
-  const std::size_t tasks = static_cast<std::size_t>(sh.cols);
   run_tasks(
-      tasks, total_pairs(sh), run.threads, run.progress, [&] { return Work(plan); },
+      static_cast<std::size_t>(sh.cols), total_pairs(sh), run.threads, run.progress, [&] { return Work(plan); },
       [&](std::size_t task, Work& w) {
         const std::ptrdiff_t c = sh.symmetric ? sh.cols - 1 - static_cast<std::ptrdiff_t>(task)
                                               : static_cast<std::ptrdiff_t>(task);

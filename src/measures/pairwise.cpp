@@ -7,6 +7,7 @@
 
 #include "measure_checks.hpp"
 #include "pairwise_kernels.hpp"
+#include "pairwise_scratch.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/kinematics.hpp"
 
@@ -33,14 +34,8 @@ void check_out(const Eigen::Ref<Eigen::MatrixXd>& out, Eigen::Index rows, Eigen:
                      ", expected " + std::to_string(rows) + " × " + std::to_string(cols));
 }
 
-RowMatrixXd positions(const Skeleton& s, const RowMatrixXd& thetas) {
-  RowMatrixXd F(thetas.rows(), 3 * s.joints());
-  forward_kinematics_batch(s, thetas, F);
-  return F;
-}
-
 // b == nullptr: the symmetric matrix over a.
-void compute(const Skeleton& s, const RowMatrixXd& a, const RowMatrixXd* b, Eigen::Ref<Eigen::MatrixXd> out,
+void compute(const Skeleton& s, const detail::Rows& a, const detail::Rows* b, Eigen::Ref<Eigen::MatrixXd> out,
              const PairwiseOptions& o) {
   detail::KernelRun run;
   run.out = {out.data(), out.outerStride()};
@@ -49,10 +44,14 @@ void compute(const Skeleton& s, const RowMatrixXd& a, const RowMatrixXd* b, Eige
   switch (o.metric) {
     case Metric::Angle: detail::euclidean_distances(a, b, run); return;
     case Metric::Position: {
-      const RowMatrixXd Fa = positions(s, a);
-      if (!b) return detail::euclidean_distances(Fa, nullptr, run);
-      const RowMatrixXd Fb = positions(s, *b);
-      return detail::euclidean_distances(Fa, &Fb, run);
+      // F of every pose, once (in reused scratch memory).
+      const int m = 3 * s.joints();
+      detail::ScratchBuffer fa(a.rows() * m), fb(b ? b->rows() * m : 0);
+      Eigen::Map<RowMatrixXd> Fa(fa.data(), a.rows(), m), Fb(fb.data(), b ? b->rows() : 0, m);
+      forward_kinematics_batch(s, a, Fa);
+      if (b) forward_kinematics_batch(s, *b, Fb);
+      const detail::Rows ra(Fa), rb(Fb);
+      return detail::euclidean_distances(ra, b ? &rb : nullptr, run);
     }
     case Metric::Spheres: detail::spheres_distances(s, a, b, run); return;
     case Metric::GeodesicApprox: detail::line_distances(s, a, b, o.segments, run); return;
@@ -68,8 +67,7 @@ void pairwise_distances_into(const Skeleton& s, const Eigen::Ref<const RowMatrix
   check_options(options);
   check_poses(s, thetas, "poses");
   check_out(out, thetas.rows(), thetas.rows());
-  const RowMatrixXd a = thetas;
-  compute(s, a, nullptr, out, options);
+  compute(s, thetas, nullptr, out, options);
 }
 
 void cross_distances_into(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& a,
@@ -79,8 +77,7 @@ void cross_distances_into(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>
   check_poses(s, a, "poses a");
   check_poses(s, b, "poses b");
   check_out(out, a.rows(), b.rows());
-  const RowMatrixXd ra = a, rb = b;
-  compute(s, ra, &rb, out, options);
+  compute(s, a, &b, out, options);
 }
 
 Eigen::MatrixXd pairwise_distances(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas,

@@ -2,18 +2,22 @@
 //
 // d(x, y) = sqrt(Σ_k (x_k − y_k)²) from direct differences, never from
 // ‖x‖² + ‖y‖² − 2x·y (which cancels catastrophically for close rows and does
-// not give exact zeros). Layout: the output-row set is transposed to [k][row]
-// so eight consecutive rows fill one vector; the output-column set stays
-// row-major and is broadcast. A register-blocked micro-kernel computes a
-// 24-row × 4-column block (12 accumulators), inside square tiles of 96 × 96
-// (panels stay in L1/L2); tiles are the parallel tasks. Columns that are the
-// same in every row contribute exact zeros and are dropped (e.g. the root and
-// the dof-less hip joints of F), which leaves the sums unchanged bit for bit.
+// not give exact zeros). Layout: the output-row set is transposed once to
+// [k][row] so eight consecutive rows fill one vector; the output-column set is
+// read in place and broadcast. A register-blocked micro-kernel computes a block
+// of 16 output rows × 8 output columns (16 accumulators) inside square tiles of
+// 96 × 96, which are the parallel tasks. Results go out as whole vectors: down
+// the column-major matrix directly, and — symmetric case — across, after an
+// 8 × 8 in-register transpose, so the mirrored half is written in full cache
+// lines too. Columns that are the same in every row contribute exact zeros and
+// are skipped (the root and the dof-less hip joints of F, say), which leaves
+// every sum unchanged bit for bit.
 #include <Eigen/Core>
 #include <algorithm>
 #include <vector>
 
 #include "pairwise_kernels.hpp"
+#include "pairwise_scratch.hpp"
 #include "pairwise_simd.hpp"
 #include "pairwise_tiles.hpp"
 
@@ -22,16 +26,17 @@ namespace {
 
 using namespace simd;
 
-constexpr int kR = 4;           // broadcast rows (output columns) per micro-block
-constexpr int kV = 3;           // vectors of lanes (output rows) per micro-block
-constexpr int kLanes = kV * W;  // 24
+constexpr int kR = 8;           // output columns per micro-block (broadcast rows)
+constexpr int kV = 2;           // vectors of output rows per micro-block
+constexpr int kLanes = kV * W;  // 16
 constexpr int kTile = 96;       // tile edge, a multiple of kR and kLanes
+static_assert(W == 8 && kR == W, "the mirror transposes 8 × 8 blocks");
 static_assert(kTile % kR == 0 && kTile % kLanes == 0);
 
 // Columns not constant over the rows of a (and b).
-std::vector<int> varying_columns(const RowMatrixXd& a, const RowMatrixXd* b) {
+std::vector<int> varying_columns(const Rows& a, const Rows* b) {
   std::vector<int> keep;
-  const RowMatrixXd& first = a.rows() > 0 ? a : *b;
+  const Rows& first = a.rows() > 0 ? a : *b;
   for (int k = 0; k < first.cols(); ++k) {
     const double v = first(0, k);
     bool varies = false;
@@ -44,22 +49,26 @@ std::vector<int> varying_columns(const RowMatrixXd& a, const RowMatrixXd* b) {
 }
 
 struct Tables {
-  int dims = 0;
-  std::ptrdiff_t lanes_ld = 0;      // padded row count of the lane table
-  std::vector<double> lanes;        // [k][row], zero padded
-  std::vector<double> bcast;        // [row][k], zero padded to a multiple of kR rows
+  std::vector<int> cols;      // the columns that count
+  std::ptrdiff_t lanes_ld;    // padded row count of the lane table
+  ScratchBuffer lanes;        // [k][output row], zero padded
+  const double* bcast;        // output-column rows, in place
+  std::ptrdiff_t bcast_stride, bcast_rows;
+  Tables(std::vector<int> c, std::ptrdiff_t ld)
+      : cols(std::move(c)), lanes_ld(ld), lanes(std::max<std::size_t>(1, cols.size() * ld)) {}
 };
 
-// acc[i][v] = Σ_k (L[k][8v + lane] − B[i][k])² for the block at L, B.
-[[gnu::noinline]] void micro_kernel(const double* __restrict L, std::ptrdiff_t ldL, const double* __restrict B,
-                                    int dims, vd (&acc)[kR][kV]) {
+// acc[i][v] = sqrt(Σ_k (L[k][8v + lane] − B_i[col_k])²) for one block.
+[[gnu::noinline]] void micro_kernel(const double* __restrict L, std::ptrdiff_t ldL, const double* const (&B)[kR],
+                                    const int* __restrict cols, int dims, vd (&acc)[kR][kV]) {
   for (int i = 0; i < kR; ++i)
     for (int v = 0; v < kV; ++v) acc[i][v] = splat(0.0);
   for (int k = 0; k < dims; ++k) {
     vd y[kV];
     for (int v = 0; v < kV; ++v) y[v] = load(L + k * ldL + v * W);
+    const int col = cols[k];
     for (int i = 0; i < kR; ++i) {
-      const double x = B[i * dims + k];
+      const double x = B[i][col];
       for (int v = 0; v < kV; ++v) {
         const vd d = y[v] - x;
         acc[i][v] = d * d + acc[i][v];
@@ -70,16 +79,68 @@ struct Tables {
     for (int v = 0; v < kV; ++v) acc[i][v] = vsqrt(acc[i][v]);
 }
 
-// One tile: output rows [r0, r1) × columns [c0, c1). Returns the pairs stored.
-std::size_t tile(const Tables& t, const Shape& sh, std::ptrdiff_t r0, std::ptrdiff_t r1, std::ptrdiff_t c0,
-                 std::ptrdiff_t c1) {
+#define POSEGEO_SHUFFLE(a, b, ...) __builtin_shufflevector(a, b, __VA_ARGS__)
+// r[i][j] → r[j][i] for an 8 × 8 block.
+POSEGEO_INLINE void transpose8(vd (&r)[8]) {
+  vd a[4], b[4];
+  for (int p = 0; p < 4; ++p) {
+    a[p] = POSEGEO_SHUFFLE(r[2 * p], r[2 * p + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+    b[p] = POSEGEO_SHUFFLE(r[2 * p], r[2 * p + 1], 1, 9, 3, 11, 5, 13, 7, 15);
+  }
+  const vd c0 = POSEGEO_SHUFFLE(a[0], a[1], 0, 1, 8, 9, 4, 5, 12, 13);
+  const vd c2 = POSEGEO_SHUFFLE(a[0], a[1], 2, 3, 10, 11, 6, 7, 14, 15);
+  const vd e0 = POSEGEO_SHUFFLE(a[2], a[3], 0, 1, 8, 9, 4, 5, 12, 13);
+  const vd e2 = POSEGEO_SHUFFLE(a[2], a[3], 2, 3, 10, 11, 6, 7, 14, 15);
+  const vd d1 = POSEGEO_SHUFFLE(b[0], b[1], 0, 1, 8, 9, 4, 5, 12, 13);
+  const vd d3 = POSEGEO_SHUFFLE(b[0], b[1], 2, 3, 10, 11, 6, 7, 14, 15);
+  const vd f1 = POSEGEO_SHUFFLE(b[2], b[3], 0, 1, 8, 9, 4, 5, 12, 13);
+  const vd f3 = POSEGEO_SHUFFLE(b[2], b[3], 2, 3, 10, 11, 6, 7, 14, 15);
+  r[0] = POSEGEO_SHUFFLE(c0, e0, 0, 1, 2, 3, 8, 9, 10, 11);
+  r[4] = POSEGEO_SHUFFLE(c0, e0, 4, 5, 6, 7, 12, 13, 14, 15);
+  r[2] = POSEGEO_SHUFFLE(c2, e2, 0, 1, 2, 3, 8, 9, 10, 11);
+  r[6] = POSEGEO_SHUFFLE(c2, e2, 4, 5, 6, 7, 12, 13, 14, 15);
+  r[1] = POSEGEO_SHUFFLE(d1, f1, 0, 1, 2, 3, 8, 9, 10, 11);
+  r[5] = POSEGEO_SHUFFLE(d1, f1, 4, 5, 6, 7, 12, 13, 14, 15);
+  r[3] = POSEGEO_SHUFFLE(d3, f3, 0, 1, 2, 3, 8, 9, 10, 11);
+  r[7] = POSEGEO_SHUFFLE(d3, f3, 4, 5, 6, 7, 12, 13, 14, 15);
+}
+#undef POSEGEO_SHUFFLE
+
+// Stores one block (rows rb…rb+15, columns cb…cb+7); returns the pairs stored.
+std::size_t store_block(const Shape& sh, std::ptrdiff_t rb, std::ptrdiff_t cb, vd (&acc)[kR][kV]) {
+  const bool full = rb + kLanes <= sh.rows && cb + kR <= sh.cols && (!sh.symmetric || rb + kLanes <= cb);
+  if (!full) {
+    std::size_t pairs = 0;
+    for (int i = 0; i < kR; ++i) pairs += store_lanes<kV>(sh, rb, cb + i, acc[i]);
+    return pairs;
+  }
+  for (int i = 0; i < kR; ++i)
+    for (int v = 0; v < kV; ++v) store(&sh.out(rb + v * W, cb + i), acc[i][v]);
+  if (sh.symmetric)
+    for (int v = 0; v < kV; ++v) {
+      vd t[8];
+      for (int i = 0; i < kR; ++i) t[i] = acc[i][v];
+      transpose8(t);  // t[l] = the 8 columns of output row rb + 8v + l
+      for (int l = 0; l < W; ++l) store(&sh.out(cb, rb + v * W + l), t[l]);
+    }
+  return kLanes * kR;
+}
+
+// One tile: output rows [r0, r0 + kTile) × columns [c0, c0 + kTile).
+std::size_t tile(const Tables& t, const Shape& sh, std::ptrdiff_t r0, std::ptrdiff_t c0) {
   std::size_t pairs = 0;
   vd acc[kR][kV];
-  for (std::ptrdiff_t cb = c0; cb < c1; cb += kR) {
-    for (std::ptrdiff_t rb = r0; rb < r1; rb += kLanes) {
-      if (sh.symmetric && rb >= cb + kR - 1) break;  // the block holds no r < c
-      micro_kernel(t.lanes.data() + rb, t.lanes_ld, t.bcast.data() + cb * t.dims, t.dims, acc);
-      for (int i = 0; i < kR; ++i) pairs += store_lanes<kV>(sh, rb, cb + i, acc[i]);
+  const std::ptrdiff_t r1 = std::min<std::ptrdiff_t>(r0 + kTile, sh.rows);
+  const std::ptrdiff_t c1 = std::min<std::ptrdiff_t>(c0 + kTile, sh.cols);
+  const int dims = static_cast<int>(t.cols.size());
+  for (std::ptrdiff_t rb = r0; rb < r1; rb += kLanes) {
+    for (std::ptrdiff_t cb = c0; cb < c1; cb += kR) {
+      if (sh.symmetric && rb >= cb + kR - 1) continue;  // the block holds no r < c
+      const double* B[kR];
+      for (int i = 0; i < kR; ++i)
+        B[i] = t.bcast + std::min<std::ptrdiff_t>(cb + i, t.bcast_rows - 1) * t.bcast_stride;
+      micro_kernel(t.lanes.data() + rb, t.lanes_ld, B, t.cols.data(), dims, acc);
+      pairs += store_block(sh, rb, cb, acc);
     }
   }
   return pairs;
@@ -87,22 +148,21 @@ std::size_t tile(const Tables& t, const Shape& sh, std::ptrdiff_t r0, std::ptrdi
 
 }  // namespace
 
-void euclidean_distances(const RowMatrixXd& a, const RowMatrixXd* b, const KernelRun& run) {
-  const RowMatrixXd& cset = b ? *b : a;
+void euclidean_distances(const Rows& a, const Rows* b, const KernelRun& run) {
+  const Rows& cset = b ? *b : a;
   const Shape sh{a.rows(), cset.rows(), b == nullptr, run.out};
   if (sh.rows == 0 || sh.cols == 0) return;
 
-  Tables t;
-  const std::vector<int> keep = varying_columns(a, b);
-  t.dims = static_cast<int>(keep.size());
-  t.lanes_ld = round_up(sh.rows, kTile);
-  t.lanes.assign(std::max<std::size_t>(1, static_cast<std::size_t>(t.dims) * t.lanes_ld), 0.0);
-  for (int k = 0; k < t.dims; ++k)
-    for (std::ptrdiff_t r = 0; r < sh.rows; ++r) t.lanes[k * t.lanes_ld + r] = a(r, keep[k]);
-  const std::ptrdiff_t cols_pad = round_up(sh.cols, kTile);
-  t.bcast.assign(std::max<std::size_t>(1, static_cast<std::size_t>(cols_pad) * t.dims), 0.0);
-  for (std::ptrdiff_t c = 0; c < sh.cols; ++c)
-    for (int k = 0; k < t.dims; ++k) t.bcast[c * t.dims + k] = cset(c, keep[k]);
+  Tables t(varying_columns(a, b), round_up(sh.rows, kTile));
+  const int dims = static_cast<int>(t.cols.size());
+  for (int k = 0; k < dims; ++k) {
+    double* row = t.lanes.data() + k * t.lanes_ld;
+    for (std::ptrdiff_t r = 0; r < sh.rows; ++r) row[r] = a(r, t.cols[k]);
+    std::fill(row + sh.rows, row + t.lanes_ld, 0.0);
+  }
+  t.bcast = cset.data();
+  t.bcast_stride = cset.outerStride();
+  t.bcast_rows = cset.rows();
 
   const auto tiles = tile_list(sh, kTile);
   zero_diagonal(sh);
@@ -110,7 +170,7 @@ void euclidean_distances(const RowMatrixXd& a, const RowMatrixXd* b, const Kerne
       tiles.size(), total_pairs(sh), run.threads, run.progress, [] { return 0; },
       [&](std::size_t task, int) {
         const auto [i, j] = tiles[task];
-        return tile(t, sh, i * kTile, (i + 1) * kTile, j * kTile, (j + 1) * kTile);
+        return tile(t, sh, i * kTile, j * kTile);
       });
 }
 

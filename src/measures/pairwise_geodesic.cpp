@@ -14,11 +14,11 @@
 
 namespace posegeo::detail {
 
-void geodesic_distances(const Skeleton& s, const RowMatrixXd& a, const RowMatrixXd* b, int segments,
+void geodesic_distances(const Skeleton& s, const Rows& a, const Rows* b, int segments,
                         bool limits, const KernelRun& run) {
   const Shape sh{a.rows(), b ? b->rows() : a.rows(), b == nullptr, run.out};
   if (sh.rows == 0 || sh.cols == 0) return;
-  const RowMatrixXd& bset = b ? *b : a;
+  const Rows& bset = b ? *b : a;
   GeodesicOptions options;
   options.segments = segments;
   options.limits = limits;

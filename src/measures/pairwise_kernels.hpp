@@ -5,11 +5,16 @@
 // `b` (output columns), or, when b is null, the symmetric matrix over the rows
 // of `a`: the pairs r < c are computed once and mirrored, the diagonal is 0.
 // Inputs are checked by the caller (pairwise.cpp).
+#include <Eigen/Core>
+
 #include "pairwise_parallel.hpp"
 #include "posegeo/motion.hpp"
 #include "posegeo/skeleton.hpp"
 
 namespace posegeo::detail {
+
+// Poses or feature rows: row-major, any outer stride (no copy of the caller's matrix).
+using Rows = Eigen::Ref<const RowMatrixXd>;
 
 struct KernelRun {
   OutView out;
@@ -18,17 +23,17 @@ struct KernelRun {
 };
 
 // ‖x − y‖₂ between rows (angle: θ rows; position: F rows), direct differences.
-void euclidean_distances(const RowMatrixXd& a, const RowMatrixXd* b, const KernelRun& run);
+void euclidean_distances(const Rows& a, const Rows* b, const KernelRun& run);
 
 // spheres: rows are poses θ.
-void spheres_distances(const Skeleton& s, const RowMatrixXd& a, const RowMatrixXd* b, const KernelRun& run);
+void spheres_distances(const Skeleton& s, const Rows& a, const Rows* b, const KernelRun& run);
 
 // geodesic-approx with N segments: rows are poses θ.
-void line_distances(const Skeleton& s, const RowMatrixXd& a, const RowMatrixXd* b, int segments,
+void line_distances(const Skeleton& s, const Rows& a, const Rows* b, int segments,
                     const KernelRun& run);
 
 // geodesic (geodesic.hpp) per pair.
-void geodesic_distances(const Skeleton& s, const RowMatrixXd& a, const RowMatrixXd* b, int segments,
+void geodesic_distances(const Skeleton& s, const Rows& a, const Rows* b, int segments,
                         bool limits, const KernelRun& run);
 
 // The pose a pair's line starts from: the lexicographically smaller θ, so a

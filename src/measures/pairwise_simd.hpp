@@ -73,11 +73,26 @@ POSEGEO_INLINE vd vsqrt(vd x) {
 
 inline constexpr double kMaxFastAngle = 1e5;  // beyond: std::sin/std::cos (see vsincos)
 
-// s = sin x, c = cos x per lane, < 1 ulp: Cody–Waite reduction by π/2 (three
-// parts of 33 bits, so n·part is exact for |n| < 2^20) and fdlibm's minimax
-// kernels on [−π/4, π/4]. Lanes with |x| > kMaxFastAngle (or not finite) go
-// through std::sin/std::cos.
-POSEGEO_INLINE void vsincos(vd x, vd& s_out, vd& c_out) {
+// True when any lane of the mask is set.
+POSEGEO_INLINE bool any(vi mask) {
+  std::int64_t lanes[W];
+  std::memcpy(lanes, &mask, sizeof mask);
+  std::int64_t r = 0;
+  for (int l = 0; l < W; ++l) r |= lanes[l];
+  return r != 0;
+}
+
+// Lanes that vsincos_fast does not cover: |x| > kMaxFastAngle or not finite.
+POSEGEO_INLINE vi sincos_slow_lanes(vd x) {
+  constexpr std::int64_t max_bits = 0x40F86A0000000000;  // the bits of 1e5
+  static_assert(kMaxFastAngle == 1e5);
+  return (reinterpret_cast<vi>(x) & INT64_MAX) > max_bits;  // |x| as bits; NaN and inf compare above
+}
+
+// s = sin x, c = cos x per lane for |x| ≤ kMaxFastAngle, < 1 ulp: Cody–Waite
+// reduction by π/2 (three parts of 33 bits, so n·part is exact for |n| < 2^20)
+// and fdlibm's minimax kernels on [−π/4, π/4].
+POSEGEO_INLINE void vsincos_fast(vd x, vd& s_out, vd& c_out) {
   constexpr double two_over_pi = 6.36619772367581382433e-01;
   constexpr double pio2_1 = 1.57079632673412561417e+00;
   constexpr double pio2_2 = 6.07710050630396597660e-11;
@@ -108,19 +123,23 @@ POSEGEO_INLINE void vsincos(vd x, vd& s_out, vd& c_out) {
   const vd s_sel = select(odd, cr, sr), c_sel = select(odd, sr, cr);
   s_out = reinterpret_cast<vd>(reinterpret_cast<vi>(s_sel) ^ ((q & 2) << 62));
   c_out = reinterpret_cast<vd>(reinterpret_cast<vi>(c_sel) ^ (((q + 1) & 2) << 62));
+}
 
-  const vi big = reinterpret_cast<vi>(x) & INT64_MAX;  // |x| as bits; NaN compares above
-  constexpr std::int64_t max_bits = 0x40F86A0000000000;  // 1e5
-  static_assert(kMaxFastAngle == 1e5);
-  bool any = false;
-  for (int l = 0; l < W; ++l) any |= big[l] > max_bits;
-  if (any) [[unlikely]] {
-    for (int l = 0; l < W; ++l)
-      if (!(std::abs(x[l]) <= kMaxFastAngle)) {
-        s_out[l] = std::sin(x[l]);
-        c_out[l] = std::cos(x[l]);
-      }
-  }
+// Lanes in `slow` get std::sin/std::cos.
+inline void sincos_fix(vd x, vi slow, vd& s_out, vd& c_out) {
+  for (int l = 0; l < W; ++l)
+    if (slow[l]) {
+      s_out[l] = std::sin(x[l]);
+      c_out[l] = std::cos(x[l]);
+    }
+}
+
+// Any finite x: vsincos_fast, lanes beyond its range by std::sin/std::cos.
+POSEGEO_INLINE void vsincos(vd x, vd& s_out, vd& c_out) {
+  vsincos_fast(x, s_out, c_out);
+  const vi slow = sincos_slow_lanes(x);
+  if (any(slow)) [[unlikely]]
+    sincos_fix(x, slow, s_out, c_out);
 }
 
 // atan2(√y2, √x2) for y2, x2 ≥ 0, not both 0 (result in [0, π/2], ~1 ulp).

@@ -7,9 +7,11 @@
 // over eight pairs (pairwise_simd.hpp). Bones of zero length, and bones whose
 // direction is the same in every pose (angle exactly 0), are left out.
 #include <Eigen/Core>
+#include <algorithm>
 #include <vector>
 
 #include "pairwise_kernels.hpp"
+#include "pairwise_scratch.hpp"
 #include "pairwise_simd.hpp"
 #include "pairwise_tiles.hpp"
 #include "posegeo/kinematics.hpp"
@@ -23,35 +25,39 @@ constexpr int kV = 2;  // vectors of lanes per block (16 output rows)
 constexpr int kTile = 96;
 static_assert(kTile % (kV * W) == 0);
 
-// u of every pose: poses × (3·bones), row-major.
-RowMatrixXd directions(const Skeleton& s, const RowMatrixXd& thetas, int threads) {
-  RowMatrixXd u(thetas.rows(), 3 * s.num_bones());
+// u of every pose: poses × (3·bones), row-major, into `u`.
+void directions(const Skeleton& s, const Rows& thetas, int threads, double* u) {
   const Eigen::Index n = thetas.rows();
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (Eigen::Index i = 0; i < n; ++i) {
-    Eigen::Matrix3Xd ui(3, s.num_bones());
-    bone_directions(s, thetas.row(i).transpose(), ui);
-    for (int b = 0; b < s.num_bones(); ++b) u.block<1, 3>(i, 3 * b) = ui.col(b).transpose();
+  const int nb = s.num_bones();
+#pragma omp parallel num_threads(threads)
+  {
+    Eigen::Matrix3Xd ui(3, nb);
+#pragma omp for schedule(static)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      bone_directions(s, thetas.row(i).transpose(), ui);
+      std::copy(ui.data(), ui.data() + 3 * nb, u + i * 3 * nb);
+    }
   }
-  return u;
 }
 
 struct Tables {
   std::vector<int> bones;       // the bones that count
   std::vector<double> weight;   // 2·l_b for those
   std::ptrdiff_t lanes_ld = 0;
-  std::vector<double> lanes;    // [3·k + xyz][row], padded
-  RowMatrixXd bcast;            // [col][3·k + xyz]
+  const double* lanes = nullptr;  // [3·k + xyz][output row], padded
+  const double* bcast = nullptr;  // output-column poses: [col][3·bone + xyz]
+  int bcast_stride = 0;
 };
 
-// acc = Σ_k (w_k·atan2(‖u − v‖, ‖u + v‖)/…)² for 16 rows at L against one column.
+// out = sqrt(Σ_k (w_k·atan2(‖u − v‖, ‖u + v‖))²) for 16 rows at L against one column.
 [[gnu::noinline]] void block(const Tables& t, const double* __restrict L, const double* __restrict B,
                              vd (&out)[kV]) {
   vd acc[kV];
   for (int v = 0; v < kV; ++v) acc[v] = splat(0.0);
   const int nb = static_cast<int>(t.bones.size());
   for (int k = 0; k < nb; ++k) {
-    const double bx = B[3 * k], by = B[3 * k + 1], bz = B[3 * k + 2];
+    const double* u = B + 3 * t.bones[k];
+    const double bx = u[0], by = u[1], bz = u[2];
     const double w = t.weight[k];
     for (int v = 0; v < kV; ++v) {
       const vd x = load(L + (3 * k) * t.lanes_ld + v * W);
@@ -70,34 +76,40 @@ struct Tables {
 
 }  // namespace
 
-void spheres_distances(const Skeleton& s, const RowMatrixXd& a, const RowMatrixXd* b, const KernelRun& run) {
+void spheres_distances(const Skeleton& s, const Rows& a, const Rows* b, const KernelRun& run) {
   const Shape sh{a.rows(), b ? b->rows() : a.rows(), b == nullptr, run.out};
   if (sh.rows == 0 || sh.cols == 0) return;
-  const RowMatrixXd ua = directions(s, a, run.threads);
-  const RowMatrixXd ub = b ? directions(s, *b, run.threads) : RowMatrixXd();
-  const RowMatrixXd& uc = b ? ub : ua;
+  const int stride = 3 * s.num_bones();
+  ScratchBuffer ua(a.rows() * stride);
+  ScratchBuffer ub(b ? b->rows() * stride : 0);
+  directions(s, a, run.threads, ua.data());
+  if (b) directions(s, *b, run.threads, ub.data());
 
   Tables t;
   for (int bone = 0; bone < s.num_bones(); ++bone) {
     if (!(s.bones[bone].length > 0)) continue;
+    // A bone pointing the same way in every pose adds exact zeros.
     bool varies = false;
-    const auto first = ua.block<1, 3>(0, 3 * bone);
-    for (Eigen::Index i = 0; i < ua.rows() && !varies; ++i) varies = ua.block<1, 3>(i, 3 * bone) != first;
-    for (Eigen::Index i = 0; i < ub.rows() && !varies; ++i) varies = ub.block<1, 3>(i, 3 * bone) != first;
+    const double* first = ua.data() + 3 * bone;
+    for (const ScratchBuffer* u : {&ua, &ub})
+      for (std::size_t i = 0; i * stride < u->size() && !varies; ++i)
+        for (int e = 0; e < 3; ++e) varies |= (*u)[i * stride + 3 * bone + e] != first[e];
     if (!varies) continue;
     t.bones.push_back(bone);
     t.weight.push_back(2 * s.bones[bone].length);
   }
   const int nb = static_cast<int>(t.bones.size());
   t.lanes_ld = round_up(sh.rows, kTile);
-  t.lanes.assign(std::max<std::size_t>(1, 3 * static_cast<std::size_t>(nb) * t.lanes_ld), 0.0);
+  ScratchBuffer lanes(std::max<std::size_t>(1, 3 * static_cast<std::size_t>(nb) * t.lanes_ld));
   for (int k = 0; k < nb; ++k)
-    for (int e = 0; e < 3; ++e)
-      for (std::ptrdiff_t r = 0; r < sh.rows; ++r) t.lanes[(3 * k + e) * t.lanes_ld + r] = ua(r, 3 * t.bones[k] + e);
-  t.bcast.resize(sh.cols, std::max(1, 3 * nb));
-  for (std::ptrdiff_t c = 0; c < sh.cols; ++c)
-    for (int k = 0; k < nb; ++k)
-      for (int e = 0; e < 3; ++e) t.bcast(c, 3 * k + e) = uc(c, 3 * t.bones[k] + e);
+    for (int e = 0; e < 3; ++e) {
+      double* row = lanes.data() + (3 * k + e) * t.lanes_ld;
+      for (std::ptrdiff_t r = 0; r < sh.rows; ++r) row[r] = ua[r * stride + 3 * t.bones[k] + e];
+      std::fill(row + sh.rows, row + t.lanes_ld, 0.0);
+    }
+  t.lanes = lanes.data();
+  t.bcast = b ? ub.data() : ua.data();
+  t.bcast_stride = stride;
 
   const auto tiles = tile_list(sh, kTile);
   zero_diagonal(sh);
@@ -111,7 +123,7 @@ void spheres_distances(const Skeleton& s, const RowMatrixXd& a, const RowMatrixX
         for (std::ptrdiff_t c = j * kTile; c < c1; ++c)
           for (std::ptrdiff_t rb = i * kTile; rb < (i + 1) * kTile; rb += kV * W) {
             if (rb >= sh.rows || (sh.symmetric && rb >= c)) break;
-            block(t, t.lanes.data() + rb, t.bcast.data() + c * t.bcast.cols(), val);
+            block(t, t.lanes + rb, t.bcast + c * t.bcast_stride, val);
             pairs += store_lanes<kV>(sh, rb, c, val);
           }
         return pairs;

@@ -52,7 +52,8 @@ TEST(MeanPose, IntrinsicMeanLowersTheObjectiveAndIsStationary) {
   const Data& d = data();
   RowMatrixXd thetas(12, d.s.dofs);
   for (int i = 0; i < 12; ++i) thetas.row(i) = d.m.theta.row(40 * i);
-  const IntrinsicMean im = intrinsic_mean(d.s, thetas, 10, 100, 2);
+  const IntrinsicMean im = intrinsic_mean(d.s, thetas, 10, 500, 2);
+  EXPECT_TRUE(im.converged) << im.message;
   EXPECT_LT(im.objective, im.start_objective);
   // f recomputed independently from the measure.
   double f = 0;
@@ -69,7 +70,7 @@ TEST(MeanPose, IntrinsicMeanLowersTheObjectiveAndIsStationary) {
     }
   }
   // The same bits with one thread.
-  const IntrinsicMean one = intrinsic_mean(d.s, thetas, 10, 100, 1);
+  const IntrinsicMean one = intrinsic_mean(d.s, thetas, 10, 500, 1);
   EXPECT_EQ(one.theta, im.theta);
 }
 

@@ -47,13 +47,21 @@ TEST(Amc, MiniValuesAsWritten) {
   }
 }
 
+// Largest |a - b| (a plain loop: Eigen's vectorised maxCoeff trips a GCC 12 warning).
+double max_abs_diff(const RowMatrixXd& a, const RowMatrixXd& b) {
+  double m = 0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) m = std::max(m, std::abs(a.data()[i] - b.data()[i]));
+  return m;
+}
+
 TEST(Amc, RadiansCrlfTwinMatches) {
   const Skeleton sk = read_asf(kData + "/mini.asf");
   const Motion d = read_amc(kData + "/mini.amc", sk);
   const Motion r = read_amc(kData + "/mini_rad.amc", sk);
   ASSERT_EQ(r.frames(), 3);
-  EXPECT_LT((d.theta - r.theta).cwiseAbs().maxCoeff(), 1e-15);
-  EXPECT_LT((d.root - r.root).cwiseAbs().maxCoeff(), 1e-15);
+  ASSERT_EQ(r.theta.size(), d.theta.size());
+  EXPECT_LT(max_abs_diff(d.theta, r.theta), 1e-15);
+  EXPECT_LT(max_abs_diff(d.root, r.root), 1e-15);
 }
 
 TEST(Amc, ZeroFramesIsValid) {

@@ -140,6 +140,13 @@ TEST(Asf, MinimalFileWithDefaults) {
   EXPECT_LT((sk.bones[0].C - Eigen::Matrix3d::Identity()).norm(), 0.0 + 1e-300);
 }
 
+TEST(Asf, ByteOrderMarkIsSkipped) {
+  const std::string text = read_file(kData + "/mini.asf");
+  const Skeleton sk = parse_asf("\xEF\xBB\xBF" + text, "bom.asf");
+  EXPECT_EQ(sk.num_bones(), 5);
+  EXPECT_EQ(sk.bones[0].source_line, 17);
+}
+
 TEST(Asf, TranslationDofsAreRejectedClearly) {
   const std::string text =
       ":bonedata\n begin\n name x\n direction 1 0 0\n length 1\n dof rx tx\n end\n"

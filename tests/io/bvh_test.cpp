@@ -79,7 +79,8 @@ void expect_same_joints(const Skeleton& sk, const Motion& m, const std::string& 
   for (int f = 0; f < m.frames(); f += std::max(1, m.frames() / 7)) {
     const Eigen::MatrixXd P = test::ref_fk(sk, m, f);  // joint 0 root, b+1 end of bone b
     const auto Q = b.positions(f);
-    const double scale = 1 + P.cwiseAbs().maxCoeff();
+    double scale = 1;  // a plain loop: Eigen's vectorised maxCoeff trips a GCC 12 warning
+    for (Eigen::Index i = 0; i < P.size(); ++i) scale = std::max(scale, 1 + std::abs(P.data()[i]));
     int checked = 0;
     for (int j = 0; j < b.num_joints(); ++j) {
       const BvhJoint& jt = b.joints[j];

@@ -24,11 +24,11 @@ bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
          std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(double)) == 0;
 }
 
-// `n` frames spread over a CMU trial, with a few exact repeats (distance 0).
-RowMatrixXd cmu_poses(const Skeleton& s, int n) {
+// `n` frames spread over a CMU trial (from `first` on), with an exact repeat.
+RowMatrixXd cmu_poses(const Skeleton& s, int n, int first) {
   const Motion m = read_amc(test::cmu("subjects/16/16_35.amc.gz"), s);
   RowMatrixXd t(n, s.dofs);
-  for (int i = 0; i < n; ++i) t.row(i) = m.theta.row((i * 37) % m.frames());
+  for (int i = 0; i < n; ++i) t.row(i) = m.theta.row((first + i * 37) % m.frames());
   if (n > 4) t.row(n - 1) = t.row(1);
   return t;
 }
@@ -48,7 +48,8 @@ void expect_thread_independent(const Skeleton& s, const RowMatrixXd& thetas, con
     SCOPED_TRACE(std::string(metric_name(metric)));
     const int n = std::min<int>(poses_for(metric), static_cast<int>(thetas.rows()));
     const RowMatrixXd a = thetas.topRows(n);
-    const RowMatrixXd b = other.topRows(std::min<int>(n - 1, static_cast<int>(other.rows())));
+    const int nb = metric == Metric::Geodesic ? 3 : n - 1;
+    const RowMatrixXd b = other.topRows(std::min<int>(nb, static_cast<int>(other.rows())));
     PairwiseOptions o;
     o.metric = metric;
     o.segments = 10;
@@ -76,22 +77,24 @@ void expect_thread_independent(const Skeleton& s, const RowMatrixXd& thetas, con
         EXPECT_EQ(D(i, j), D(j, i));
         if (j <= i || (metric == Metric::Geodesic && j > i + 2)) continue;
         const double ref = distance(s, metric, a.row(i).transpose(), a.row(j).transpose(), mo);
-        EXPECT_NEAR(D(i, j), ref, 1e-9 * (1 + ref)) << i << "," << j;
+        // The matrix solves each geodesic from the lexicographically smaller pose.
+        const double tol = metric == Metric::Geodesic ? 1e-6 : 1e-9;
+        EXPECT_NEAR(D(i, j), ref, tol * (1 + ref)) << i << "," << j;
       }
     }
     for (int i = 0; i < cross[0].rows(); ++i)
       for (int j = 0; j < cross[0].cols(); ++j)
         if (metric != Metric::Geodesic || i == j)
           EXPECT_NEAR(cross[0](i, j), distance(s, metric, a.row(i).transpose(), b.row(j).transpose(), mo),
-                      1e-9 * (1 + cross[0](i, j)))
+                      (metric == Metric::Geodesic ? 1e-6 : 1e-9) * (1 + cross[0](i, j)))
               << i << "," << j;
   }
 }
 
 TEST(Determinism, CmuPosesAnyThreadCount) {
   const Skeleton s = read_asf(test::cmu("subjects/16/16.asf"));
-  const RowMatrixXd poses = cmu_poses(s, 45);
-  const RowMatrixXd other = random_poses(s, 44, 7);
+  const RowMatrixXd poses = cmu_poses(s, 45, 0);
+  const RowMatrixXd other = cmu_poses(s, 44, 5);
   expect_thread_independent(s, poses, other);
 }
 

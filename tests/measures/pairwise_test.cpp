@@ -212,7 +212,9 @@ void expect_matches_scalar(const Skeleton& s, Metric m, const RowMatrixXd& t, in
       worst = std::max(worst, err);
       ASSERT_LE(err, rel) << metric_name(m) << " pair " << i << ", " << j << ": " << D(i, j) << " vs " << ref;
     }
-  ::testing::Test::RecordProperty(std::string(metric_name(m)) + "_worst_rel", std::to_string(worst));
+  std::ostringstream w;
+  w << worst;
+  ::testing::Test::RecordProperty(std::string(metric_name(m)) + "_worst_rel", w.str());
 }
 
 // conventions.md's spheres formula, written out from the bone directions.
