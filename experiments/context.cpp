@@ -84,12 +84,6 @@ PairwiseOptions Context::pairwise(Metric m, bool with_progress) const {
   return p;
 }
 
-std::vector<Metric> Context::compared_metrics() const {
-  std::vector<Metric> m{Metric::Angle, Metric::Position, Metric::Spheres, Metric::GeodesicApprox};
-  if (options.exact) m.push_back(Metric::Geodesic);
-  return m;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }

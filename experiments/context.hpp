@@ -61,9 +61,6 @@ struct Context {
 
   void say(const std::string& line) const;
   PairwiseOptions pairwise(Metric m, bool with_progress = false) const;
-  // The measures compared in experiments 3 and 4: angle, position, spheres,
-  // geodesic-approx, and geodesic when options.exact.
-  std::vector<Metric> compared_metrics() const;
 };
 
 // Seconds since `start`.

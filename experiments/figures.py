@@ -14,6 +14,7 @@ try:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
     import numpy as np
 except ImportError as e:  # reported by the C++ side from the log
     sys.stderr.write("figures.py: matplotlib/numpy missing: %s\n" % e)
@@ -62,6 +63,7 @@ def fig3b(d, out_dir):
     ax.axvline(0.94, color="gray", ls="--", lw=1, label="paper's smallest r (0.94)")
     ax.set_xlabel("r = L(geodesic) / L(straight line),  N = %d" % d["segments"])
     ax.set_ylabel("pairs")
+    ax.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
     ax.set_title("%d random pairs of frames of trial %s (min %.4f, median %.4f)"
                  % (len(r), d["trial"], r.min(), np.median(r)), fontsize=10)
     ax.legend(fontsize=8)
@@ -95,6 +97,7 @@ def fig4c(d, out_dir):
             label="geodesic-approx (median %.0f %%)" % (100 * np.median(g)))
     ax.set_xlabel("share of the first MDS component")
     ax.set_ylabel("trials")
+    ax.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
     ax.set_title("%d trials, Mann–Whitney p = %.2g" % (len(a), d["mann_whitney_p"]), fontsize=10)
     ax.legend(fontsize=8)
     save(fig, out_dir, "fig4c.png")
@@ -102,11 +105,11 @@ def fig4c(d, out_dir):
 
 def fig1b(d, out_dir):
     edges = d["edges"]
-    fig, axes = plt.subplots(1, 2, figsize=(8, 5), sharex=True, sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(8, 5.6), sharex=True, sharey=True)
     for ax, key, title in [(axes[0], "euclidean_mean", "Euclidean mean of joint positions\n(largest bone-length error %.0f %%)"
                             % (100 * d["euclidean_max_error"])),
-                           (axes[1], "intrinsic_mean", "intrinsic mean (geodesic-approx)\n(largest bone-length error %.1g %%)"
-                            % (100 * d["intrinsic_max_error"]))]:
+                           (axes[1], "intrinsic_mean", "intrinsic mean (geodesic-approx)\n(largest bone-length error %.0e, rounding)"
+                            % d["intrinsic_max_error"])]:
         for s in d["samples"]:
             p = np.array(s)
             for i, j in edges:
@@ -119,7 +122,8 @@ def fig1b(d, out_dir):
         ax.set_aspect("equal")
         ax.set_xlabel("x (length unit)")
     axes[0].set_ylabel("y, up (length unit)")
-    fig.suptitle("Mean pose of jumping jacks, trial %s (grey: frames of the sequence)" % d["trial"], fontsize=11)
+    fig.suptitle("Mean pose of jumping jacks, trial %s (grey: frames of the sequence)" % d["trial"], fontsize=11,
+                 y=1.02)
     save(fig, out_dir, "fig1b.png")
 
 

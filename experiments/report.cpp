@@ -294,6 +294,20 @@ std::string format_report(const json& R) {
     clustering_table(md, cu1, false);
   }
 
+  md << "### All five measures, with the exact geodesic\n\n";
+  const json& ce = R.value("classification_exact", json());
+  const json& ue = R.value("clustering_exact", json());
+  if (!ce.is_object()) {
+    md << "Not in this run (`--exact` computes it: one trust-region solve per pair of frames, so the trials "
+          "of §3 are compared at a lower frame rate).\n\n";
+  } else if (!skipped_section(md, ce)) {
+    md << "The trials of §3 at " << num(ce, "fps", 0) << " Hz (" << ce.value("frames", 0)
+       << " frames): one exact discrete geodesic (N = 10) per pair of frames is too slow for every pair at 12 Hz, "
+          "so here all five measures are compared on the same, sparser frames.\n\n";
+    classification_table(md, ce, false);
+    if (ue.is_object() && !ue.contains("skipped")) clustering_table(md, ue, false);
+  }
+
   // 5 ---------------------------------------------------------------------------------------------
   md << "## 5. The mean pose (paper fig. 1b)\n\n";
   const json& mp = R.value("mean_pose", json());

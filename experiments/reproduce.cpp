@@ -9,6 +9,7 @@
 #include "experiments.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/io/text_file.hpp"
+#include "posegeo/measures.hpp"
 
 namespace posegeo {
 
@@ -89,8 +90,8 @@ nlohmann::json reproduce(const ReproduceOptions& options) {
            [&] { return experiments::run_mds_first_component(ctx); });
 
   // Experiments 3 and 4 share their trials and distance matrices.
-  auto walk_run = [&](const experiments::WalkRunSelection& sel, const std::string& suffix,
-                      const std::string& title) {
+  auto walk_run = [&](const experiments::WalkRunSelection& sel, const std::string& suffix, const std::string& title,
+                      double fps, const std::vector<Metric>& metrics) {
     nlohmann::json cls, clu;
     step("classification" + suffix, title, [&] {
       if (!sel.skipped.empty()) {
@@ -101,11 +102,12 @@ nlohmann::json reproduce(const ReproduceOptions& options) {
       std::vector<int> rows = sel.walks, classes(sel.walks.size(), 0);
       rows.insert(rows.end(), sel.runs.begin(), sel.runs.end());
       classes.resize(rows.size(), 1);
-      const double fps = 12;
       const experiments::FrameSet set = experiments::frame_set_at_fps(ctx, rows, classes, fps);
-      ctx.say("  " + std::to_string(set.frames()) + " frames of " + std::to_string(set.trials()) +
-              " trials at 12 Hz; matrices for " + std::to_string(ctx.compared_metrics().size()) + " measures");
-      const experiments::Matrices D = experiments::distance_matrices(ctx, set, ctx.compared_metrics());
+      std::ostringstream line;
+      line << "  " << set.frames() << " frames of " << set.trials() << " trials at " << fps << " Hz; matrices for "
+           << metrics.size() << " measures";
+      ctx.say(line.str());
+      const experiments::Matrices D = experiments::distance_matrices(ctx, set, metrics);
       cls = experiments::run_classification(ctx, set, D);
       cls["fps"] = fps;
       cls["skeleton"] = ctx.reference_asf;
@@ -118,19 +120,29 @@ nlohmann::json reproduce(const ReproduceOptions& options) {
     });
     return std::make_pair(cls, clu);
   };
+  const std::vector<Metric> four{Metric::Angle, Metric::Position, Metric::Spheres, Metric::GeodesicApprox};
   const int k = options.quick ? 4 : 10;
+  const experiments::WalkRunSelection main_sel = experiments::select_walk_run(data.manifest(), options.seed, k, k);
   {
-    auto [cls, clu] = walk_run(experiments::select_walk_run(data.manifest(), options.seed, k, k), "",
-                               "[4/7] walk/run classification and clustering (paper 3.3, 3.4)");
+    auto [cls, clu] =
+        walk_run(main_sel, "", "[4/7] walk/run classification and clustering (paper 3.3, 3.4)", 12, four);
     results["classification"] = cls;
     results["clustering"] = clu;
   }
   {
     auto [cls, clu] =
         walk_run(experiments::select_one_person(data.manifest(), options.seed, options.quick ? 3 : 10, 2),
-                 "_one_person", "[5/7] control: walks and runs of one person (not in the paper)");
+                 "_one_person", "[5/7] control: walks and runs of one person (not in the paper)", 12, four);
     results["classification_one_person"] = cls;
     results["clustering_one_person"] = clu;
+  }
+  if (options.exact) {
+    // One exact solve takes milliseconds: all pairs of the 12 Hz frames would take
+    // hours, so all five measures are compared on the same trials at a lower rate.
+    auto [cls, clu] = walk_run(main_sel, "_exact", "[4b] the same trials with the exact geodesic (--exact)",
+                               options.quick ? 1 : 2, all_metrics());
+    results["classification_exact"] = cls;
+    results["clustering_exact"] = clu;
   }
 
   results["mean_pose"] = step("mean_pose", "[6/7] mean pose of jumping jacks (paper fig. 1b)",

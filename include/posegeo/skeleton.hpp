@@ -38,6 +38,7 @@ struct Bone {
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  // C_parent⁻¹·C_b (C_parent = I at the root)
   bool K_identity = true;            // C_b == C_parent exactly (K is I, the product is skipped)
   bool fixed_parent = true;          // no dof between the root and this bone: pose-only R_parent ≡ I
+  bool leaf = true;                  // no bone has this one as its parent
   Eigen::Vector3d local_direction{0, 0, 0};  // C_b⁻¹·d_b
 };
 
@@ -65,6 +66,7 @@ struct Skeleton {
   std::vector<int> dof_bone; // per dof: the bone it belongs to
   std::vector<Axis> dof_axis;  // per dof: its local axis
   std::vector<int> subtree_end;  // per entry i of order: one past the last descendant of order[i]
+  std::vector<int> breadth_order;  // bones level by level (parents first): independent chains interleave
 
   int joints() const { return static_cast<int>(bones.size()) + 1; }
   int num_bones() const { return static_cast<int>(bones.size()); }

@@ -117,8 +117,12 @@ void Skeleton::finalize() {
     if (bones[order[i]].parent >= 0) subtree_size[bones[order[i]].parent] += subtree_size[order[i]];
   subtree_end.resize(n);
   for (int i = 0; i < n; ++i) subtree_end[i] = i + subtree_size[order[i]];
+  breadth_order.assign(children[0].begin(), children[0].end());
+  for (std::size_t head = 0; head < breadth_order.size(); ++head)
+    for (int c : children[breadth_order[head] + 1]) breadth_order.push_back(c);
   for (int b : order) {
     Bone& bone = bones[b];
+    bone.leaf = children[b + 1].empty();
     const Bone* p = bone.parent < 0 ? nullptr : &bones[bone.parent];
     const Eigen::Matrix3d Cp = p ? p->C : Eigen::Matrix3d::Identity();
     bone.K_identity = bone.C == Cp;

@@ -3,7 +3,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "fk_kernel.hpp"
+#include "fk_batch.hpp"
+#include "fk_single.hpp"
+#include "scratch.hpp"
 #include "posegeo/kinematics.hpp"
 
 namespace posegeo {
@@ -31,12 +33,13 @@ void forward_kinematics(const Skeleton& s, const Eigen::Ref<const Eigen::VectorX
   check_theta(s, theta.size(), "forward_kinematics");
   if (F.size() != 3 * s.joints()) throw std::invalid_argument("forward_kinematics: F has the wrong size");
   const std::size_t nd = s.dofs;
-  double* sn = scratch.get(2 * nd + detail::frames_size(s));
-  double* cs = sn + nd;
-  double* frames = cs + nd;
+  double* a[4];
+  scratch.get({nd, nd, detail::single_frames_size(s), detail::single_positions_size(s)}, a);
+  auto [sn, cs, frames, pos] = a;
   detail::sincos_array(theta.data(), sn, cs, s.dofs);
-  // [joint][xyz][1 lane] is exactly F's layout.
-  detail::fk_pass<1, false, false>(s, sn, cs, frames, F.data(), nullptr);
+  detail::fk_single<false, false>(s, sn, cs, frames, pos, nullptr);
+  for (int j = 0; j < s.joints(); ++j)
+    for (int r = 0; r < 3; ++r) F[3 * j + r] = pos[detail::kPad * j + r];
 }
 
 Eigen::VectorXd forward_kinematics(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta) {
@@ -64,15 +67,17 @@ void bone_directions(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>&
   check_theta(s, theta.size(), "bone_directions");
   if (u.cols() != s.num_bones()) throw std::invalid_argument("bone_directions: u has the wrong size");
   const std::size_t nd = s.dofs;
-  double* sn = scratch.get(2 * nd + detail::frames_size(s) + detail::positions_size(s));
-  double* cs = sn + nd;
-  double* frames = cs + nd;
-  double* pos = frames + detail::frames_size(s);
+  double* a[4];
+  scratch.get({nd, nd, detail::single_frames_size(s), detail::single_positions_size(s)}, a);
+  auto [sn, cs, frames, pos] = a;
   detail::sincos_array(theta.data(), sn, cs, s.dofs);
-  detail::fk_pass<1, false, true>(s, sn, cs, frames, pos, nullptr);
+  detail::fk_single<false, true>(s, sn, cs, frames, pos, nullptr);
   // u_b = R_b·d_b = Q_b·C_b⁻¹·d_b.
-  for (int b = 0; b < s.num_bones(); ++b)
-    u.col(b) = Eigen::Map<const Eigen::Matrix3d>(frames + 9 * b) * s.bones[b].local_direction;
+  for (int b = 0; b < s.num_bones(); ++b) {
+    const double* Q = frames + 3 * detail::kPad * b;
+    const Eigen::Vector3d& d = s.bones[b].local_direction;
+    for (int r = 0; r < 3; ++r) u(r, b) = Q[r] * d[0] + Q[detail::kPad + r] * d[1] + Q[2 * detail::kPad + r] * d[2];
+  }
 }
 
 void forward_kinematics_batch(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas,
@@ -83,11 +88,9 @@ void forward_kinematics_batch(const Skeleton& s, const Eigen::Ref<const RowMatri
   if (out.rows() != thetas.rows() || out.cols() != m)
     throw std::invalid_argument("forward_kinematics_batch: out must be poses × 3·joints");
   const std::size_t nd = s.dofs;
-  double* th = scratch.get(W * (3 * nd + detail::frames_size(s) + detail::positions_size(s)));
-  double* sn = th + W * nd;
-  double* cs = sn + W * nd;
-  double* frames = cs + W * nd;
-  double* pos = frames + W * detail::frames_size(s);
+  double* a[5];
+  scratch.get({W * nd, W * nd, W * nd, W * detail::batch_frames_size(s), W * detail::batch_positions_size(s)}, a);
+  auto [th, sn, cs, frames, pos] = a;
   const Eigen::Index poses = thetas.rows();
   for (Eigen::Index p0 = 0; p0 < poses; p0 += W) {
     const int lanes = static_cast<int>(std::min<Eigen::Index>(W, poses - p0));
@@ -97,7 +100,7 @@ void forward_kinematics_batch(const Skeleton& s, const Eigen::Ref<const RowMatri
       for (std::size_t k = 0; k < nd; ++k) th[k * W + l] = row[k];
     }
     detail::sincos_array(th, sn, cs, static_cast<int>(W * nd));
-    detail::fk_pass<W, false, false>(s, sn, cs, frames, pos, nullptr);
+    detail::fk_batch_pass<W>(s, sn, cs, frames, pos);
     for (int l = 0; l < lanes; ++l) {
       double* row = out.data() + (p0 + l) * out.outerStride();
       for (int e = 0; e < m; ++e) row[e] = pos[e * W + l];

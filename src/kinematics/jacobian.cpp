@@ -3,12 +3,13 @@
 // Turning dof k (of bone b, world axis w_k) by dθ turns the whole subtree at and
 // below b's end about the line through b's start point p_s, so
 //   ∂p_j/∂θ_k = w_k × (p_j − p_s)  for every joint j in that subtree, 0 elsewhere.
-// fk_pass<.., kAxes> yields every w_k with the positions in one pass.
+// fk_single<kAxes> yields every w_k with the positions in one pass.
 #include <Eigen/Core>
 #include <stdexcept>
 #include <string>
 
-#include "fk_kernel.hpp"
+#include "fk_single.hpp"
+#include "scratch.hpp"
 #include "posegeo/kinematics.hpp"
 
 namespace posegeo {
@@ -17,7 +18,8 @@ namespace {
 thread_local detail::Scratch scratch;
 thread_local Eigen::MatrixXd jacobian_scratch;
 
-// Positions (3·joints) and world axes (3·dofs) of one pose, in this thread's scratch.
+// Positions and world axes of one pose ([joint][kPad], [dof][kPad]), in this
+// thread's scratch.
 struct PoseAxes {
   const double* pos;
   const double* axes;
@@ -28,13 +30,12 @@ PoseAxes pose_axes(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& t
     throw std::invalid_argument(std::string(what) + ": θ has " + std::to_string(theta.size()) +
                                 " entries, the skeleton " + std::to_string(s.dofs) + " dofs");
   const std::size_t nd = s.dofs;
-  double* sn = scratch.get(2 * nd + detail::frames_size(s) + detail::positions_size(s) + detail::axes_size(s));
-  double* cs = sn + nd;
-  double* frames = cs + nd;
-  double* pos = frames + detail::frames_size(s);
-  double* axes = pos + detail::positions_size(s);
+  double* a[5];
+  scratch.get({nd, nd, detail::single_frames_size(s), detail::single_positions_size(s), detail::single_axes_size(s)},
+              a);
+  auto [sn, cs, frames, pos, axes] = a;
   detail::sincos_array(theta.data(), sn, cs, s.dofs);
-  detail::fk_pass<1, true, false>(s, sn, cs, frames, pos, axes);
+  detail::fk_single<true, false>(s, sn, cs, frames, pos, axes);
   return {pos, axes};
 }
 
@@ -47,14 +48,14 @@ inline void for_each_block(const Skeleton& s, const PoseAxes& pa, F&& f) {
     const Bone& B = s.bones[s.order[i]];
     const int nd = static_cast<int>(B.dofs.size());
     if (nd == 0) continue;
-    const double* ps = pa.pos + 3 * (B.parent + 1);
-    const double* w = pa.axes + 3 * B.dof_offset;
+    const double* ps = pa.pos + detail::kPad * (B.parent + 1);
+    const double* w = pa.axes + detail::kPad * B.dof_offset;
     for (int m = i; m < s.subtree_end[i]; ++m) {
       const int j = s.order[m] + 1;
-      const double* p = pa.pos + 3 * j;
+      const double* p = pa.pos + detail::kPad * j;
       const double d0 = p[0] - ps[0], d1 = p[1] - ps[1], d2 = p[2] - ps[2];
       for (int k = 0; k < nd; ++k) {
-        const double* a = w + 3 * k;
+        const double* a = w + detail::kPad * k;
         f(j, B.dof_offset + k, a[1] * d2 - a[2] * d1, a[2] * d0 - a[0] * d2, a[0] * d1 - a[1] * d0);
       }
     }
@@ -79,7 +80,8 @@ void jacobian(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta,
   });
   if (F) {
     F->resize(3 * s.joints());
-    std::copy(pa.pos, pa.pos + 3 * s.joints(), F->data());
+    for (int j = 0; j < s.joints(); ++j)
+      for (int r = 0; r < 3; ++r) (*F)[3 * j + r] = pa.pos[detail::kPad * j + r];
   }
 }
 

@@ -194,7 +194,7 @@ class Solver {
     evaluate_derivatives();
     double cost = cost_of(F_);
     if (gradient_max_norm() <= o.gradient_tolerance) return done(r, "Gradient tolerance reached.");
-    static const int dev_reuse = std::getenv("PG_REUSE") ? std::atoi(std::getenv("PG_REUSE")) : 0;  // DEVONLY
+    const int dev_reuse = std::getenv("PG_REUSE") ? std::atoi(std::getenv("PG_REUSE")) : 0;  // DEVONLY
     const int max_reuse = (bounded_ || newton_) ? 0 : dev_reuse;
     double radius = kInitialRadius, decrease_factor = 2.0;
     int invalid_in_a_row = 0, reused = 0;

@@ -2,9 +2,10 @@
 //
 // d(x, y) = sqrt(Σ_k (x_k − y_k)²) from direct differences, never from
 // ‖x‖² + ‖y‖² − 2x·y (which cancels catastrophically for close rows and does
-// not give exact zeros). Layout: the output-row set is transposed once to
-// [k][row] so eight consecutive rows fill one vector; the output-column set is
-// read in place and broadcast. A register-blocked micro-kernel computes a block
+// not give exact zeros). Layout: the output-row set is packed once into panels
+// of 16 rows, [panel][k][16 rows], so eight consecutive rows fill one vector and
+// a micro-block reads one contiguous few-KiB panel (a [k][row] table would put
+// every k on its own page); the output-column set is read in place and broadcast. A register-blocked micro-kernel computes a block
 // of 16 output rows × 8 output columns (16 accumulators) inside square tiles of
 // 96 × 96, which are the parallel tasks. Results go out as whole vectors: down
 // the column-major matrix directly, and — symmetric case — across, after an
@@ -50,25 +51,33 @@ std::vector<int> varying_columns(const Rows& a, const Rows* b) {
 
 struct Tables {
   std::vector<int> cols;      // the columns that count
-  std::ptrdiff_t lanes_ld;    // padded row count of the lane table
-  ScratchBuffer lanes;        // [k][output row], zero padded
+  std::ptrdiff_t panels;      // panels of kLanes output rows
+  ScratchBuffer lanes;        // [panel][k][kLanes], zero padded
   const double* bcast;        // output-column rows, in place
   std::ptrdiff_t bcast_stride, bcast_rows;
-  Tables(std::vector<int> c, std::ptrdiff_t ld)
-      : cols(std::move(c)), lanes_ld(ld), lanes(std::max<std::size_t>(1, cols.size() * ld)) {}
+  Tables(std::vector<int> c, std::ptrdiff_t rows)
+      : cols(std::move(c)),
+        panels(round_up(rows, kTile) / kLanes),
+        lanes(std::max<std::size_t>(1, cols.size() * panels * kLanes)) {}
+  const double* panel(std::ptrdiff_t rb) const { return lanes.data() + (rb / kLanes) * cols.size() * kLanes; }
 };
 
-// acc[i][v] = sqrt(Σ_k (L[k][8v + lane] − B_i[col_k])²) for one block.
+// out[i][v] = sqrt(Σ_k (L[k][8v + lane] − B_i[col_k])²) for one block. The sums
+// are locals (registers): `out` could alias the inputs as far as the compiler
+// knows, and storing it every k would make the loop store-bound.
 [[gnu::noinline]] void micro_kernel(const double* __restrict L, std::ptrdiff_t ldL, const double* const (&B)[kR],
-                                    const int* __restrict cols, int dims, vd (&acc)[kR][kV]) {
+                                    const int* __restrict cols, int dims, vd (&out)[kR][kV]) {
+  vd acc[kR][kV];
   for (int i = 0; i < kR; ++i)
     for (int v = 0; v < kV; ++v) acc[i][v] = splat(0.0);
+  const double* b[kR];
+  for (int i = 0; i < kR; ++i) b[i] = B[i];
   for (int k = 0; k < dims; ++k) {
     vd y[kV];
     for (int v = 0; v < kV; ++v) y[v] = load(L + k * ldL + v * W);
     const int col = cols[k];
     for (int i = 0; i < kR; ++i) {
-      const double x = B[i][col];
+      const double x = b[i][col];
       for (int v = 0; v < kV; ++v) {
         const vd d = y[v] - x;
         acc[i][v] = d * d + acc[i][v];
@@ -76,7 +85,7 @@ struct Tables {
     }
   }
   for (int i = 0; i < kR; ++i)
-    for (int v = 0; v < kV; ++v) acc[i][v] = vsqrt(acc[i][v]);
+    for (int v = 0; v < kV; ++v) out[i][v] = vsqrt(acc[i][v]);
 }
 
 #define POSEGEO_SHUFFLE(a, b, ...) __builtin_shufflevector(a, b, __VA_ARGS__)
@@ -139,7 +148,7 @@ std::size_t tile(const Tables& t, const Shape& sh, std::ptrdiff_t r0, std::ptrdi
       const double* B[kR];
       for (int i = 0; i < kR; ++i)
         B[i] = t.bcast + std::min<std::ptrdiff_t>(cb + i, t.bcast_rows - 1) * t.bcast_stride;
-      micro_kernel(t.lanes.data() + rb, t.lanes_ld, B, t.cols.data(), dims, acc);
+      micro_kernel(t.panel(rb), kLanes, B, t.cols.data(), dims, acc);
       pairs += store_block(sh, rb, cb, acc);
     }
   }
@@ -153,12 +162,14 @@ void euclidean_distances(const Rows& a, const Rows* b, const KernelRun& run) {
   const Shape sh{a.rows(), cset.rows(), b == nullptr, run.out};
   if (sh.rows == 0 || sh.cols == 0) return;
 
-  Tables t(varying_columns(a, b), round_up(sh.rows, kTile));
-  const int dims = static_cast<int>(t.cols.size());
-  for (int k = 0; k < dims; ++k) {
-    double* row = t.lanes.data() + k * t.lanes_ld;
-    for (std::ptrdiff_t r = 0; r < sh.rows; ++r) row[r] = a(r, t.cols[k]);
-    std::fill(row + sh.rows, row + t.lanes_ld, 0.0);
+  Tables t(varying_columns(a, b), sh.rows);
+  const std::size_t dims = t.cols.size();
+  for (std::ptrdiff_t p = 0; p < t.panels; ++p) {
+    double* panel = t.lanes.data() + p * dims * kLanes;
+    for (int l = 0; l < kLanes; ++l) {
+      const std::ptrdiff_t r = p * kLanes + l;
+      for (std::size_t k = 0; k < dims; ++k) panel[k * kLanes + l] = r < sh.rows ? a(r, t.cols[k]) : 0.0;
+    }
   }
   t.bcast = cset.data();
   t.bcast_stride = cset.outerStride();

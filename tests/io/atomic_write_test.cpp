@@ -87,10 +87,13 @@ void expect_only_temporaries(const fs::path& dir, const std::vector<std::string>
   }
 }
 
-// The bytes a writer leaves when it runs in a child process, so that the child
-// can be made to fail (RLIMIT_FSIZE) or be killed: exit code 0 = wrote,
-// 10 = InputError naming the path, 11 = InputError naming something else, 12 = other.
-pid_t spawn_writer(const std::function<void()>& write, const std::string& path, rlim_t size_limit = RLIM_INFINITY) {
+// Runs a writer in a child process, so that it can be made to fail
+// (RLIMIT_FSIZE) or be killed. Exit code 0 = wrote, 10 = InputError naming the
+// path, 11 = InputError naming something else, 12 = another exception. With
+// `timing`, the child writes one byte to it just before the write starts and
+// the write's duration (a double, seconds) once it returns.
+pid_t spawn_writer(const std::function<void()>& write, const std::string& path, rlim_t size_limit = RLIM_INFINITY,
+                   int timing = -1) {
   const pid_t pid = ::fork();
   if (pid != 0) return pid;
   ::signal(SIGXFSZ, SIG_IGN);  // past the limit write() fails with EFBIG instead
@@ -99,13 +102,34 @@ pid_t spawn_writer(const std::function<void()>& write, const std::string& path, 
     ::setrlimit(RLIMIT_FSIZE, &lim);
   }
   try {
+    if (timing >= 0 && ::write(timing, "s", 1) != 1) _exit(13);
+    const auto t0 = std::chrono::steady_clock::now();
     write();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (timing >= 0 && ::write(timing, &seconds, sizeof seconds) != sizeof seconds) _exit(13);
   } catch (const InputError& e) {
     _exit(e.file() == path && std::string(e.what()).find(path) != std::string::npos ? 10 : 11);
   } catch (...) {
     _exit(12);
   }
   _exit(0);
+}
+
+// A writer child with a pipe back: waits until it is about to write.
+struct TimedChild {
+  pid_t pid = -1;
+  int fd = -1;
+};
+
+TimedChild start_timed(const std::function<void()>& write, const std::string& path) {
+  int p[2];
+  if (::pipe(p) != 0) return {};
+  const pid_t pid = spawn_writer(write, path, RLIM_INFINITY, p[1]);
+  ::close(p[1]);
+  char c = 0;
+  while (::read(p[0], &c, 1) < 0 && errno == EINTR) {
+  }
+  return {pid, p[0]};
 }
 
 int wait_status(pid_t pid) {
@@ -225,28 +249,36 @@ void kill_at_many_moments(const char* name, const std::function<void(const std::
   const fs::path target = d / "out.npy", reference = d / "reference.npy";
   const std::string old_bytes = "the old file\n";
 
-  // The complete new content, and how long one whole write takes here.
-  const auto t0 = std::chrono::steady_clock::now();
-  int st = wait_status(spawn_writer([&] { write(reference.string()); }, reference.string()));
-  const double full = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+  // The complete new content, and how long the write itself takes here.
+  TimedChild ref = start_timed([&] { write(reference.string()); }, reference.string());
+  ASSERT_GT(ref.pid, 0);
+  double full = 0;
+  const bool timed = ::read(ref.fd, &full, sizeof full) == sizeof full;
+  ::close(ref.fd);
+  int st = wait_status(ref.pid);
+  ASSERT_TRUE(timed && WIFEXITED(st) && WEXITSTATUS(st) == 0);
   ASSERT_GT(fs::file_size(reference), 30u << 20);
 
-  // Kill after a few ms, then at fractions of the whole write (write() calls,
-  // close, rename, exit).
+  // Kill right as the write starts, after a few ms, then at fractions of the
+  // write (building the bytes, write() calls, close, rename) and just after it.
   std::vector<double> delays{0.0, 0.003};
-  for (double f : {0.15, 0.35, 0.55, 0.75, 0.9, 0.97, 1.05}) delays.push_back(f * full);
-  int olds = 0, news = 0;
+  for (double f : {0.1, 0.3, 0.5, 0.7, 0.85, 0.95, 1.0, 1.2}) delays.push_back(f * full);
+  int olds = 0, mid = 0, news = 0;
   for (double delay : delays) {
     SCOPED_TRACE("kill after " + std::to_string(delay) + " s of " + std::to_string(full) + " s");
     spit(target, old_bytes);
-    const pid_t pid = spawn_writer([&] { write(target.string()); }, target.string());
+    const TimedChild child = start_timed([&] { write(target.string()); }, target.string());
+    ASSERT_GT(child.pid, 0);
     std::this_thread::sleep_for(std::chrono::duration<double>(delay));
-    ::kill(pid, SIGKILL);
-    st = wait_status(pid);
+    ::kill(child.pid, SIGKILL);
+    st = wait_status(child.pid);
+    ::close(child.fd);
     ASSERT_TRUE((WIFSIGNALED(st) && WTERMSIG(st) == SIGKILL) || (WIFEXITED(st) && WEXITSTATUS(st) == 0));
+    bool temporary = false;  // a temporary left behind: the kill hit the write itself
+    for (const auto& e : fs::directory_iterator(d))
+      temporary |= is_temporary_of(e.path().filename().string(), "out.npy");
     if (fs::file_size(target) == old_bytes.size() && slurp(target) == old_bytes) {
-      ++olds;
+      ++(temporary ? mid : olds);
     } else {
       EXPECT_TRUE(same_bytes(target, reference)) << "the target is neither the old file nor the whole new one ("
                                                  << fs::file_size(target) << " bytes)";
@@ -260,7 +292,9 @@ void kill_at_many_moments(const char* name, const std::function<void(const std::
   ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0);
   EXPECT_TRUE(same_bytes(target, reference));
   expect_only_temporaries(d, {"out.npy", "reference.npy"}, "out.npy");
-  std::printf("[ %s ] %d kills left the old file, %d the whole new one (full write %.3f s)\n", name, olds, news, full);
+  std::printf("[ %s ] of %zu kills: %d before the write, %d during it (old file + temporary), %d after the rename"
+              " (write %.3f s)\n",
+              name, delays.size(), olds, mid, news, full);
   fs::remove_all(d);
 }
 

@@ -1,10 +1,9 @@
 #pragma once
-// The forward-kinematics pass shared by every kinematics function (private).
-//
-// It runs W poses side by side: every quantity is W consecutive doubles (one per
-// pose, "lanes") and every step is a loop over the lanes, which the compiler turns
-// into SIMD for W > 1. W = 1 is the single-pose case; since both run the same
-// operations in the same order, batch and single-pose results are bit-identical.
+// The forward-kinematics pass of forward_kinematics_batch (private): W poses side
+// by side. Every quantity is W consecutive doubles (one per pose, "lanes") and
+// every step a loop over the lanes, which the compiler turns into SIMD. Per lane
+// these are the operations of fk_single.hpp in the same order, with the same
+// fused multiply-adds (madd), so a batch gives single-pose results bit-for-bit.
 //
 // With Q_b = R_b·C_b (the bone's own axes in world; conventions.md's
 // R_b = R_parent·C_b·M_b·C_b⁻¹), the recursion needs no C_b⁻¹ at run time:
@@ -15,21 +14,11 @@
 // a parent whose R is the identity in every pose-only pose (Q_b starts as C_b),
 // K_b = I, and leaves, whose end point only needs M_b applied to one vector.
 #include <cstddef>
-#include <vector>
 
 #include "posegeo/skeleton.hpp"
 #include "sincos.hpp"
 
 namespace posegeo::detail {
-
-// Per-thread scratch memory, grown on demand and then reused (no allocation per call).
-struct Scratch {
-  std::vector<double> buf;
-  double* get(std::size_t n) {
-    if (buf.size() < n) buf.resize(n);
-    return buf.data();
-  }
-};
 
 // Q ← Q·R_a(θ): with (i, j) the two axes after a, column i becomes c·q_i + s·q_j
 // and column j becomes c·q_j − s·q_i.
@@ -121,38 +110,31 @@ template <int W>
   }
 }
 
-// Sizes (in doubles) of the arrays fk_pass uses, per lane.
-inline std::size_t frames_size(const Skeleton& s) { return 9 * static_cast<std::size_t>(s.num_bones()); }
-inline std::size_t positions_size(const Skeleton& s) { return 3 * static_cast<std::size_t>(s.joints()); }
-inline std::size_t axes_size(const Skeleton& s) { return 3 * static_cast<std::size_t>(s.dofs); }
+// Sizes (in doubles) of the arrays fk_batch_pass uses, per lane.
+inline std::size_t batch_frames_size(const Skeleton& s) { return 9 * static_cast<std::size_t>(s.num_bones()); }
+inline std::size_t batch_positions_size(const Skeleton& s) { return 3 * static_cast<std::size_t>(s.joints()); }
 
-// One FK pass over W poses.
+// One pass over W poses.
 //   sn, cs:  sin and cos of θ, [dof][lane]
-//   frames:  Q_b, [bone][3×3 column-major][lane]; written for every bone that has
-//            children, and for all bones when kAllFrames or kAxes
+//   frames:  Q_b of every bone that has children, [bone][3×3 column-major][lane]
 //   pos:     joint positions, [joint][xyz][lane] (joint 0, the root, is 0)
-//   axes:    when kAxes, the world axis of every dof, [dof][xyz][lane]
-// Leaf end points always come from the vector form, so F agrees bit-for-bit
-// between the variants.
-template <int W, bool kAxes, bool kAllFrames>
-void fk_pass(const Skeleton& s, const double* __restrict sn, const double* __restrict cs,
-             double* __restrict frames, double* __restrict pos, double* __restrict axes) {
+template <int W>
+void fk_batch_pass(const Skeleton& s, const double* __restrict sn, const double* __restrict cs,
+                   double* __restrict frames, double* __restrict pos) {
   for (int l = 0; l < 3 * W; ++l) pos[l] = 0;
-  const int n = s.num_bones();
-  for (int i = 0; i < n; ++i) {
-    const int b = s.order[i];
+  for (int b : s.order) {
     const Bone& B = s.bones[b];
     const int nd = static_cast<int>(B.dofs.size());
     const double* P0 = pos + 3 * W * (B.parent + 1);
     double* P = pos + 3 * W * (b + 1);
     const double* Qp = B.parent < 0 ? nullptr : frames + 9 * W * B.parent;
-    double* Q = frames + 9 * W * b;
-    const bool leaf = s.subtree_end[i] == i + 1;
     const double* sb = sn + B.dof_offset * W;
     const double* cb = cs + B.dof_offset * W;
+    const Eigen::Vector3d offset = B.length * B.local_direction;
 
-    if (!leaf || kAxes || kAllFrames) {
+    if (!B.leaf) {
       // Q = Q_parent·K·R_n·…·R_1, right-multiplied from the last dof to the first.
+      double* Q = frames + 9 * W * b;
       if (B.fixed_parent) {
         for (int e = 0; e < 9; ++e)
           for (int l = 0; l < W; ++l) Q[e * W + l] = B.C.data()[e];
@@ -161,19 +143,7 @@ void fk_pass(const Skeleton& s, const double* __restrict sn, const double* __res
       } else {
         mul_const<W>(Qp, B.K, Q);
       }
-      for (int k = nd - 1; k >= 0; --k) {
-        rotate_columns<W>(Q, B.dofs[k], sb + k * W, cb + k * W);
-        if constexpr (kAxes) {
-          // R_k turns about its own axis, so that column of Q_parent·K·R_n·…·R_k
-          // is the world axis of dof k.
-          const double* col = Q + 3 * W * static_cast<int>(B.dofs[k]);
-          double* w = axes + 3 * W * (B.dof_offset + k);
-          for (int e = 0; e < 3 * W; ++e) w[e] = col[e];
-        }
-      }
-    }
-    const Eigen::Vector3d offset = B.length * B.local_direction;
-    if (!leaf) {
+      for (int k = nd - 1; k >= 0; --k) rotate_columns<W>(Q, B.dofs[k], sb + k * W, cb + k * W);
       add_mul_const<W>(P0, Q, offset, P);
       continue;
     }
