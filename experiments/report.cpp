@@ -236,7 +236,10 @@ std::string format_report(const json& R) {
   md << "### 2c. Share of the first MDS component in every trial\n\n";
   const json& fc = R.value("mds_first_component", json());
   if (!skipped_section(md, fc)) {
-    md << "For each of " << fc.value("sequences", 0) << " trials, the frames of that trial only (every k-th "
+    md << "For each of " << fc.value("sequences", 0) << " trials ("
+       << (fc.value("sequences", 0) == data.value("trials", -1) ? std::string("every trial of the data")
+                                                                : list(fc.value("trials", json::array())))
+       << "), the frames of that trial only (every k-th "
        << "frame from index 0, k = ⌈frames / " << fc.value("max_frames", 0) << "⌉, so at most "
        << fc.value("max_frames", 0) << " frames), the matrix of each measure, classical MDS, and the share "
           "of the first component (first_component_share). Two-sided Mann–Whitney U test between the two "
@@ -402,7 +405,7 @@ std::string format_report(const json& R) {
     for (const auto& o : ra.value("other_trials", json::array()))
       if (get(o, "min") >= 0.94) near_one.push_back(o.value("trial", std::string()));
     if (!near_one.empty()) {
-      md << "The paper's \"all close to 1, smallest 0.94\" holds in ";
+      md << "The paper's \"all close to 1, smallest 0.94\" holds (over the pairs drawn) in ";
       for (std::size_t i = 0; i < near_one.size(); ++i) md << (i ? ", " : "") << near_one[i];
       md << ".";
     }
@@ -427,8 +430,13 @@ std::string format_report(const json& R) {
          << pct(cl1["angle"], "frame_accuracy") << " (angle) and " << pct(cl1["geodesic-approx"], "frame_accuracy")
          << " (geodesic-approx), against " << pct(cl["angle"], "frame_accuracy") << " and "
          << pct(cl["geodesic-approx"], "frame_accuracy")
-         << " across persons. Both tasks are easy for every measure (the majority-class baseline is "
-         << pct(cl["baseline"], "frame_accuracy") << " of the frames). ";
+         << " across persons. ";
+    double lowest = 1;
+    for (const char* m : kMeasureOrder)
+      if (cl.contains(m)) lowest = std::min(lowest, get(cl[m], "sequence_accuracy"));
+    if (lowest >= 0.9)
+      md << "The task is easy for every measure (every sequence accuracy is at least " << fixed(100 * lowest, 0)
+         << " %; the majority-class baseline gets " << pct(cl["baseline"], "frame_accuracy") << " of the frames). ";
     const json& ss_ = R.value("seed_sensitivity", json());
     if (ss_.is_object() && ss_.contains("sequence_accuracy_geodesic_vs_angle")) {
       const json& v = ss_["sequence_accuracy_geodesic_vs_angle"];

@@ -11,6 +11,7 @@ nlohmann::json run_seed_sensitivity(Context& ctx, int seeds) {
   const std::vector<Metric> metrics{Metric::Angle, Metric::Position, Metric::Spheres, Metric::GeodesicApprox};
   std::map<Metric, std::vector<double>> seq, frame, clu, bal;
   std::vector<unsigned> used;
+  nlohmann::json selections = nlohmann::json::array();
   int geo_better = 0, geo_same = 0, geo_worse = 0;
   for (int i = 1; i <= seeds; ++i) {
     const unsigned seed = ctx.options.seed + static_cast<unsigned>(i);
@@ -35,6 +36,9 @@ nlohmann::json run_seed_sensitivity(Context& ctx, int seeds) {
     const double g = seq[Metric::GeodesicApprox].back(), a = seq[Metric::Angle].back();
     (g > a ? geo_better : g < a ? geo_worse : geo_same) += 1;
     used.push_back(seed);
+    selections.push_back({{"seed", seed},
+                          {"walk_trials", trial_ids(*ctx.data, sel.walks)},
+                          {"run_trials", trial_ids(*ctx.data, sel.runs)}});
     ctx.say("  seed " + std::to_string(seed) + " done");
   }
   auto stats = [](const std::vector<double>& v) -> nlohmann::json {
@@ -42,6 +46,7 @@ nlohmann::json run_seed_sensitivity(Context& ctx, int seeds) {
     return {{"mean", mean(v)}, {"min", quantile(v, 0)}, {"max", quantile(v, 1)}, {"values", v}};
   };
   nlohmann::json out = {{"seeds", used},
+                        {"selections", selections},
                         {"walk", k},
                         {"run", k},
                         {"sequence_accuracy_geodesic_vs_angle",

@@ -13,7 +13,8 @@ namespace posegeo {
 
 // Who minimises E: Ceres (the reference: Levenberg–Marquardt, sparse normal
 // Cholesky) or posegeo's own Levenberg–Marquardt on the block-tridiagonal normal
-// equations (the same steps and stopping rules, several times faster).
+// equations (Ceres' radius rule and stopping tests, about 20 times faster on
+// CMU pairs; bench/geodesic_bench.cpp). Both reach the same E to ~1e-9.
 enum class GeodesicSolver { Ceres, BlockTridiagonal };
 // The linear solver Ceres uses for each step (Auto: sparse normal Cholesky when
 // Ceres has a sparse library, else dense normal Cholesky).
@@ -39,6 +40,10 @@ struct GeodesicOptions {
   // (fewer iterations on hard pairs, dearer ones); false = Gauss–Newton, the
   // steps Ceres takes (the faster default on CMU pairs).
   bool exact_hessian = false;
+  // BlockTridiagonal, Gauss–Newton, no limits: after a step whose model proved
+  // good (ρ > 0.75), up to this many steps reuse the last factorisation with the
+  // new gradient (a tenth of a step's cost); 0 = factorise every step, as Ceres.
+  int factor_reuse = 2;
   // Checks the options; on failure writes the reason to *error (if given) and returns false.
   bool IsValid(std::string* error) const;
 };
@@ -49,7 +54,9 @@ struct GeodesicSummary {
   double ratio = 1;        // length / line_length (1 when line_length = 0)
   double energy = 0;       // E of the geodesic, never above line_energy
   double line_energy = 0;
-  int iterations = 0;      // trust-region steps tried, accepted or not (Ceres: iterations.size() − 1)
+  // Trust-region steps tried, accepted or not, not counting the one that met a
+  // tolerance (Ceres: summary.iterations.size() − 1); reused-factor steps count.
+  int iterations = 0;
   int successful_steps = 0;  // of those, the accepted ones
   bool converged = false;
   std::string status;      // "converged", "max_iterations", "identical_poses", "failed"

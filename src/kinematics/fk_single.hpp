@@ -33,6 +33,11 @@ namespace posegeo::detail {
 
 typedef double vec4 __attribute__((vector_size(32)));
 
+// Without AVX, GCC notes that passing vec4 by value has another ABI; these
+// helpers are always inlined, so no call ever passes one.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 [[gnu::always_inline]] inline vec4 vload(const double* p) {
   vec4 v;
   std::memcpy(&v, p, sizeof v);
@@ -62,6 +67,8 @@ inline std::size_t single_axes_size(const Skeleton& s) { return kPad * static_ca
   qi = vmadd(vc, a, vs * b);
   qj = vmadd(vc, b, -(vs * a));
 }
+
+#pragma GCC diagnostic pop
 
 // v ← R_a(θ)·v: v_i' = c·v_i − s·v_j, v_j' = s·v_i + c·v_j.
 template <int A>

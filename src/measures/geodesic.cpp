@@ -59,6 +59,7 @@ bool GeodesicOptions::IsValid(std::string* error) const {
     return fail(error, "segments must be between 1 and " + std::to_string(detail::kMaxSegments) + ", not " +
                            std::to_string(segments));
   if (max_iterations < 1) return fail(error, "max_iterations must be at least 1");
+  if (factor_reuse < 0) return fail(error, "factor_reuse must be >= 0");
   const std::pair<const char*, double> tolerances[] = {{"function_tolerance", function_tolerance},
                                                        {"gradient_tolerance", gradient_tolerance},
                                                        {"parameter_tolerance", parameter_tolerance}};

@@ -14,19 +14,16 @@
 // curve's chords, do not vanish at the solution); a step whose damped Newton
 // matrix is not positive definite falls back to Gauss–Newton.
 // With bounds, the steps are projected-Newton steps (find_active_bounds).
-//
-// Eigen must not spread these small products over OpenMP threads (this layer is
-// built with -fopenmp): callers parallelise over pairs, and one thread per solve
-// keeps the bits independent of the thread count.
-#ifndef EIGEN_DONT_PARALLELIZE
-#define EIGEN_DONT_PARALLELIZE
-#endif
+// Unbounded Gauss–Newton solves may take up to factor_reuse steps from the last
+// factorisation (the new gradient, the old H + μD: a "chord" step, checked by the
+// same ratio ρ of actual to predicted decrease with the current J): assembling and
+// factorising H is nine tenths of a step's cost, and near the solution H barely
+// changes. A stale step that fails, or is too small to judge convergence by, is
+// followed by a fresh one; only fresh steps end the solve.
 #include <Eigen/Cholesky>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>   // DEVONLY
-#include <cstdlib>  // DEVONLY
 #include <iterator>
 #include <vector>
 
@@ -194,8 +191,7 @@ class Solver {
     evaluate_derivatives();
     double cost = cost_of(F_);
     if (gradient_max_norm() <= o.gradient_tolerance) return done(r, "Gradient tolerance reached.");
-    const int dev_reuse = std::getenv("PG_REUSE") ? std::atoi(std::getenv("PG_REUSE")) : 0;  // DEVONLY
-    const int max_reuse = (bounded_ || newton_) ? 0 : dev_reuse;
+    const int max_reuse = (bounded_ || newton_) ? 0 : o.factor_reuse;
     double radius = kInitialRadius, decrease_factor = 2.0;
     int invalid_in_a_row = 0, reused = 0;
     bool factor_current = false;  // L, C factorise the H + μD of this point and radius
@@ -255,17 +251,19 @@ class Solver {
         continue;
       }
 
-      if (delta_.norm() <= o.parameter_tolerance * (x_norm + o.parameter_tolerance))
-        return done(r, "Parameter tolerance reached.");
-      for (int n = 1; n < N_; ++n) forward_kinematics(s_, candidate_.row(n).transpose(), Fc_[n]);
-      const double new_cost = cost_of(Fc_);
+      // Only a fresh step may end the solve on a tolerance: a small stale one is
+      // retried fresh instead.
+      const bool tiny_step = delta_.norm() <= o.parameter_tolerance * (x_norm + o.parameter_tolerance);
+      if (tiny_step && !stale) return done(r, "Parameter tolerance reached.");
+      double new_cost = cost;
+      if (!tiny_step) {
+        for (int n = 1; n < N_; ++n) forward_kinematics(s_, candidate_.row(n).transpose(), Fc_[n]);
+        new_cost = cost_of(Fc_);
+      }
       const double change = cost - new_cost;
-      if (std::isfinite(new_cost) && std::abs(change) <= o.function_tolerance * cost)
-        return done(r, "Function tolerance reached.");
-      const double rho = std::isfinite(new_cost) ? change / model_change : -1.0;
-      if (std::getenv("POSEGEO_TRACE"))  // DEVONLY
-        std::fprintf(stderr, "it %d cost %.15e change %.3e model %.3e rho %.4f radius %.3e stale %d\n", r.iterations,
-                     cost, change, model_change, rho, radius, int(stale));
+      const bool small_change = std::isfinite(new_cost) && std::abs(change) <= o.function_tolerance * cost;
+      if (small_change && !stale) return done(r, "Function tolerance reached.");
+      const double rho = std::isfinite(new_cost) && !small_change ? change / model_change : -1.0;
       if (rho > kMinRelativeDecrease) {
         ++r.iterations;
         ++r.successful_steps;
@@ -281,7 +279,7 @@ class Solver {
         factor_current = false;
         if (gradient_max_norm() <= o.gradient_tolerance) return done(r, "Gradient tolerance reached.");
       } else if (stale) {
-        ++r.iterations;  // a stale step failed: the next one is fresh, the radius stays
+        ++r.iterations;  // a stale step failed or was too small: the next one is fresh, the radius stays
         may_reuse = false;
       } else {
         reject();

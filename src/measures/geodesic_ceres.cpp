@@ -6,8 +6,6 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>  // DEVONLY
 #include <memory>
 #include <vector>
 
@@ -146,6 +144,11 @@ GeodesicReport solve_geodesic_ceres(const GeodesicProblem& p) {
   so.function_tolerance = o.function_tolerance;
   so.gradient_tolerance = o.gradient_tolerance;
   so.parameter_tolerance = o.parameter_tolerance;
+  // Near the solution the radius grows towards Ceres' 1e16, the damping vanishes
+  // and JᵀJ (dofs that barely move F) is singular to rounding: CHOLMOD then fails,
+  // Ceres logs a warning and retries. A radius cap of 1e10 keeps the damping
+  // (relative 1e-10) above the rounding and leaves the steps as they were.
+  so.max_trust_region_radius = 1e10;
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
 
@@ -158,7 +161,6 @@ GeodesicReport solve_geodesic_ceres(const GeodesicProblem& p) {
   }
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
-  if (std::getenv("POSEGEO_CERES_REPORT")) std::fprintf(stderr, "%s\n", summary.FullReport().c_str());  // DEVONLY
 
   // summary.iterations[0] is the start, which Ceres also counts as a successful step.
   r.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;

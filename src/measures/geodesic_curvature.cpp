@@ -1,9 +1,3 @@
-// Eigen must not spread these small products over OpenMP threads (this layer is
-// built with -fopenmp): callers parallelise over pairs, and one thread per solve
-// keeps the bits independent of the thread count.
-#ifndef EIGEN_DONT_PARALLELIZE
-#define EIGEN_DONT_PARALLELIZE
-#endif
 #include "geodesic_curvature.hpp"
 
 namespace posegeo::detail {

@@ -2,7 +2,8 @@
 //
 // Solves take milliseconds and vary a lot, so every pair is its own task
 // (dynamic). Each pair is solved from the lexicographically smaller pose to the
-// larger (pairwise_kernels.hpp), so d(a, b) and d(b, a) are the same solve.
+// larger (pairwise_kernels.hpp), so d(a, b) and d(b, a) are the same solve, on
+// copies of the poses, so it is the solve a caller gets for those two vectors.
 #include <algorithm>
 #include <string>
 #include <vector>
@@ -37,9 +38,11 @@ void geodesic_distances(const Skeleton& s, const Rows& a, const Rows* b, int seg
         const double* x = a.data() + r * a.outerStride();
         const double* y = bset.data() + c * bset.outerStride();
         const bool flip = lex_less(y, x, static_cast<int>(a.cols()));
-        const auto pa = flip ? bset.row(c) : a.row(r);
-        const auto pb = flip ? a.row(r) : bset.row(c);
-        const double d = geodesic(s, pa.transpose(), pb.transpose(), options).summary.length;
+        // Own aligned copies: Eigen's reductions inside the solver may group sums
+        // by the inputs' alignment, and a row's address depends on the matrix.
+        const Eigen::VectorXd pa = flip ? bset.row(c).transpose() : a.row(r).transpose();
+        const Eigen::VectorXd pb = flip ? a.row(r).transpose() : bset.row(c).transpose();
+        const double d = geodesic(s, pa, pb, options).summary.length;
         run.out(r, c) = d;
         if (sh.symmetric) run.out(c, r) = d;
         return 1;

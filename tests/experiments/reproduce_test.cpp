@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -168,7 +169,7 @@ TEST_F(QuickRun, WritesResultsReportAndFigures) {
 // A folder with a few shared trials: walks of one person only (subject 16), two
 // runs of 16 and one of 09, no jumping jacks.
 std::string reduced_folder() {
-  const std::string src = find_data_dir();
+  const std::string src = fs::absolute(find_data_dir()).string();
   const std::string dir = temp_dir("reduced");
   std::ifstream in(src + "/manifest.tsv");
   std::ofstream out(dir + "/manifest.tsv");
@@ -184,7 +185,7 @@ std::string reduced_folder() {
     fs::create_directories(dir + "/subjects/" + subject);
     for (const std::string& f : {trial + ".amc.gz", subject + ".asf"}) {
       const std::string to = dir + "/subjects/" + subject + "/" + f;
-      if (!fs::exists(to)) fs::create_symlink(src + "/subjects/" + subject + "/" + f, to);
+      if (!fs::exists(fs::symlink_status(to))) fs::create_symlink(src + "/subjects/" + subject + "/" + f, to);
     }
   }
   return dir;
@@ -227,6 +228,24 @@ TEST(Reproduce, SkipsWhatAReducedFolderCannotSupport) {
   EXPECT_EQ(c["seed"], 7);
   EXPECT_NE(c["ratio"]["frame_pairs"], a["ratio"]["frame_pairs"]);
   for (const auto& d : {data, out1, out2}) fs::remove_all(d);
+}
+
+TEST(Reproduce, ReportsMissingPythonAndGoesOn) {
+  const std::string data = reduced_folder();
+  const std::string out = temp_dir("nopython");
+  ReproduceOptions o = quick_options(data, out);
+  const char* old = std::getenv("POSEGEO_PYTHON3");
+  const std::string saved = old ? old : "";
+  setenv("POSEGEO_PYTHON3", "/nonexistent/python3", 1);
+  const json r = reproduce(o);
+  if (old) setenv("POSEGEO_PYTHON3", saved.c_str(), 1);
+  else unsetenv("POSEGEO_PYTHON3");
+  EXPECT_EQ(r["figures"]["status"], "unavailable");
+  EXPECT_NE(r["figures"]["reason"].get<std::string>().find("/nonexistent/python3"), std::string::npos);
+  EXPECT_FALSE(r["ratio"].contains("skipped"));
+  EXPECT_TRUE(fs::exists(out + "/results.json"));
+  EXPECT_NE(slurp(out + "/report.md").find("was not drawn"), std::string::npos);
+  for (const auto& d : {data, out}) fs::remove_all(d);
 }
 
 TEST(Reproduce, ReportsAMissingManifestAsInputError) {

@@ -194,6 +194,27 @@ TEST(ForwardKinematicsBatch, TakesBlocksOfLargerMatrices) {
   EXPECT_EQ(out_big.row(15), RowMatrixXd::Constant(1, 3 * s.joints() + 2, -7.0));
 }
 
+// Not in ASF files, but representable: a bone with a dof listed twice and four
+// dofs in all, and a chain without any dofs.
+Skeleton many_dofs_skeleton() {
+  using V = Eigen::Vector3d;
+  return make_skeleton({make_bone("a", -1, V(0, 1, 0), 1.5, V(10, 20, 30), "ZXY", "rx rz rx ry"),
+                        make_bone("b", 0, V(1, 0, 0), 2.0, V(0, 0, 0), "XYZ", ""),
+                        make_bone("c", 1, V(0, 0, 1), 1.0, V(5, 5, 5), "XYZ", "ry ry"),
+                        make_bone("d", -1, V(0, 0, -1), 0.7, V(1, 2, 3), "YXZ", "")});
+}
+
+TEST(ForwardKinematics, RepeatedAndManyDofs) {
+  const Skeleton s = many_dofs_skeleton();
+  ASSERT_EQ(s.dofs, 6);
+  std::mt19937_64 rng(9);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::VectorXd theta = random_pose(s, rng, 4);
+    EXPECT_LT(rel_err(forward_kinematics(s, theta), reference_fk(s, theta).F), kTol);
+  }
+  expect_batch_equals_single(s);
+}
+
 TEST(ForwardKinematics, RejectsWrongSizes) {
   const Skeleton s = hand_skeleton();
   Eigen::VectorXd F(3 * s.joints());

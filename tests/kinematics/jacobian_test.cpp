@@ -82,6 +82,15 @@ TEST(Jacobian, MatchesCentralDifferencesOnNonWalkingTrials) {
   }
 }
 
+TEST(Jacobian, MatchesCentralDifferencesWithRepeatedAndManyDofs) {
+  using V = Eigen::Vector3d;
+  const Skeleton s = make_skeleton({make_bone("a", -1, V(0, 1, 0), 1.5, V(10, 20, 30), "ZXY", "rx rz rx ry"),
+                                    make_bone("b", 0, V(1, 0, 0), 2.0, V(0, 0, 0), "XYZ", ""),
+                                    make_bone("c", 1, V(0, 0, 1), 1.0, V(5, 5, 5), "XYZ", "ry ry")});
+  std::mt19937_64 rng(21);
+  for (int trial = 0; trial < 20; ++trial) expect_matches_differences(s, random_pose(s, rng, 4), "many dofs");
+}
+
 TEST(Jacobian, OneBoneTurnsAboutTheRoot) {
   using V = Eigen::Vector3d;
   const double l = 3.7;

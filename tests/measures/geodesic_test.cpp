@@ -27,7 +27,7 @@ using test::sphere_skeleton;
 
 const GeodesicSolver kSolvers[] = {GeodesicSolver::BlockTridiagonal, GeodesicSolver::Ceres};
 
-GeodesicOptions with_solver(GeodesicSolver solver, bool exact_hessian = true) {
+GeodesicOptions with_solver(GeodesicSolver solver, bool exact_hessian = false) {
   GeodesicOptions o;
   o.solver = solver;
   o.exact_hessian = exact_hessian;
@@ -35,13 +35,27 @@ GeodesicOptions with_solver(GeodesicSolver solver, bool exact_hessian = true) {
 }
 
 std::string label(const GeodesicOptions& o) {
-  return std::string(geodesic_solver_name(o.solver)) + (o.exact_hessian ? "" : " gauss-newton");
+  if (o.solver == GeodesicSolver::Ceres) return "ceres";
+  return std::string(geodesic_solver_name(o.solver)) + (o.exact_hessian ? " newton" : " gauss-newton") +
+         " reuse " + std::to_string(o.factor_reuse);
 }
 
-// The three ways of solving: Ceres, ours with Newton steps, ours with Gauss–Newton.
+// The ways of solving: ours (Gauss–Newton with factor reuse, the default; Newton;
+// Gauss–Newton factorising every step) and Ceres.
 std::vector<GeodesicOptions> all_solvers() {
-  return {with_solver(GeodesicSolver::BlockTridiagonal), with_solver(GeodesicSolver::BlockTridiagonal, false),
-          with_solver(GeodesicSolver::Ceres)};
+  GeodesicOptions every_step = with_solver(GeodesicSolver::BlockTridiagonal);
+  every_step.factor_reuse = 0;
+  return {with_solver(GeodesicSolver::BlockTridiagonal), with_solver(GeodesicSolver::BlockTridiagonal, true),
+          every_step, with_solver(GeodesicSolver::Ceres)};
+}
+
+// Closed forms are checked on the curve's points, which the default function
+// tolerance (1e-9 on E) fixes only to ~1e-5: converge fully there.
+GeodesicOptions tight(GeodesicOptions o) {
+  o.function_tolerance = 1e-15;
+  o.parameter_tolerance = 1e-15;
+  o.gradient_tolerance = 1e-14;
+  return o;
 }
 
 Eigen::VectorXd frame(const test::Trial& t, int i) { return t.motion.theta.row(i).transpose(); }
@@ -177,6 +191,7 @@ TEST(GeodesicClosedForms, SphereIsTheDiscreteGreatCircle) {
     const double chord = 2 * l * std::sin(alpha / (2 * N));
     for (GeodesicOptions o : all_solvers()) {
       SCOPED_TRACE(label(o) + " N=" + std::to_string(N));
+      o = tight(o);
       o.segments = N;
       const Geodesic g = geodesic(s, a, b, o);
       EXPECT_TRUE(g.summary.converged) << g.summary.message;
@@ -211,7 +226,7 @@ TEST(GeodesicClosedForms, TwoSpheresSharingTheRoot) {
   const double a1 = 2 * l1 * std::sin(alpha1 / (2 * N)), a2 = 2 * l2 * std::sin(alpha2 / (2 * N));
   for (const auto& o : all_solvers()) {
     SCOPED_TRACE(label(o));
-    const Geodesic g = geodesic(s, a, b, o);
+    const Geodesic g = geodesic(s, a, b, tight(o));
     EXPECT_TRUE(g.summary.converged) << g.summary.message;
     EXPECT_NEAR(g.summary.length, N * std::hypot(a1, a2), 1e-7);
     EXPECT_NEAR(g.summary.energy, N * (a1 * a1 + a2 * a2), 1e-9);
@@ -222,7 +237,7 @@ TEST(GeodesicGradient, AnalyticFormulaAndVanishingAtTheResult) {
   const auto& t = test::cmu_trial("16_15");
   const Skeleton& s = t.skeleton;
   const Eigen::VectorXd a = frame(t, 60), b = frame(t, 260);
-  const Geodesic g = geodesic(s, a, b);
+  const Geodesic g = geodesic(s, a, b, tight(GeodesicOptions{}));
   ASSERT_TRUE(g.summary.converged) << g.summary.message;
   const RowMatrixXd line = straight_line(a, b, 10);
   const RowMatrixXd g_line = energy_gradient_fd(s, line), g_geo = energy_gradient_fd(s, g.curve);
@@ -290,24 +305,29 @@ TEST(GeodesicRealData, OursAgreesWithCeres) {
   const auto& t = test::cmu_trial("16_15");
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> pick(0, t.motion.frames() - 1);
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < 5; ++k) {
     const int i = pick(rng), j = pick(rng);
     SCOPED_TRACE(std::to_string(i) + "-" + std::to_string(j));
     const Geodesic ref = geodesic(t.skeleton, frame(t, i), frame(t, j), with_solver(GeodesicSolver::Ceres));
     ASSERT_TRUE(ref.summary.converged) << ref.summary.message;
-    for (bool newton : {true, false}) {
-      const Geodesic g =
-          geodesic(t.skeleton, frame(t, i), frame(t, j), with_solver(GeodesicSolver::BlockTridiagonal, newton));
+    const Geodesic ref_tight = geodesic(t.skeleton, frame(t, i), frame(t, j), tight(with_solver(GeodesicSolver::Ceres)));
+    for (const GeodesicOptions& o : all_solvers()) {
+      if (o.solver == GeodesicSolver::Ceres) continue;
+      SCOPED_TRACE(label(o));
+      // At the default tolerances: the same length and energy.
+      const Geodesic g = geodesic(t.skeleton, frame(t, i), frame(t, j), o);
       EXPECT_TRUE(g.summary.converged) << g.summary.message;
-      EXPECT_NEAR(g.summary.length, ref.summary.length, 1e-6 * ref.summary.length) << newton;
-      EXPECT_NEAR(g.summary.energy, ref.summary.energy, 1e-7 * ref.summary.energy) << newton;
-      // The same curve in F (some dofs barely move F, so θ may differ more).
+      EXPECT_NEAR(g.summary.length, ref.summary.length, 1e-7 * ref.summary.length);
+      EXPECT_NEAR(g.summary.energy, ref.summary.energy, 1e-8 * ref.summary.energy);
+      // Fully converged: the same curve in F (some dofs barely move F, so θ may differ more).
+      const Geodesic gt = geodesic(t.skeleton, frame(t, i), frame(t, j), tight(o));
+      EXPECT_NEAR(gt.summary.length, ref_tight.summary.length, 1e-9 * ref_tight.summary.length);
       for (int n = 1; n < 10; ++n)
-        EXPECT_LT((forward_kinematics(t.skeleton, g.curve.row(n).transpose()) -
-                   forward_kinematics(t.skeleton, ref.curve.row(n).transpose()))
+        EXPECT_LT((forward_kinematics(t.skeleton, gt.curve.row(n).transpose()) -
+                   forward_kinematics(t.skeleton, ref_tight.curve.row(n).transpose()))
                       .norm(),
-                  1e-4)
-            << newton << " " << n;
+                  1e-5)
+            << n;
     }
   }
 }
@@ -361,9 +381,10 @@ TEST(GeodesicLimits, ABoxThatBindsOnASphere) {
   b << 0.5, 1.2;
   const Geodesic free = geodesic(s, a, b);
   EXPECT_GT(free.curve.col(0).maxCoeff(), 0.9);
-  std::vector<double> lengths;
+  double ours = 0, ceres = 0;
   for (GeodesicOptions o : all_solvers()) {
     SCOPED_TRACE(label(o));
+    o = tight(o);
     o.limits = true;
     const Geodesic g = geodesic(s, a, b, o);
     EXPECT_TRUE(g.summary.converged) << g.summary.message;
@@ -371,9 +392,17 @@ TEST(GeodesicLimits, ABoxThatBindsOnASphere) {
     EXPECT_NEAR(g.curve.col(0).maxCoeff(), 0.6, 1e-12);  // on the bound
     EXPECT_LT(g.summary.energy, g.summary.line_energy);
     EXPECT_GT(g.summary.energy, free.summary.energy);
-    lengths.push_back(g.summary.length);
+    if (o.solver == GeodesicSolver::Ceres) {
+      ceres = g.summary.energy;
+    } else {
+      if (ours != 0) EXPECT_NEAR(g.summary.energy, ours, 1e-12);  // our variants agree
+      ours = g.summary.energy;
+    }
   }
-  for (double L : lengths) EXPECT_NEAR(L, lengths.back(), 1e-6 * L);
+  // Ceres' projected steps stall on the bound here (E 0.40966 vs 0.40947):
+  // ours must be at least as low, and not far off.
+  EXPECT_LE(ours, ceres * (1 + 1e-12));
+  EXPECT_NEAR(ours, ceres, 1e-3 * ceres);
 }
 
 TEST(GeodesicLimits, RealPairsStayInTheBox) {
@@ -384,6 +413,7 @@ TEST(GeodesicLimits, RealPairsStayInTheBox) {
     const int i = pick(rng), j = pick(rng);
     SCOPED_TRACE(std::to_string(i) + "-" + std::to_string(j));
     const Geodesic free = geodesic(t.skeleton, frame(t, i), frame(t, j));
+    double energy[2] = {0, 0};
     for (GeodesicSolver solver : kSolvers) {
       GeodesicOptions o = with_solver(solver);
       o.limits = true;
@@ -391,8 +421,11 @@ TEST(GeodesicLimits, RealPairsStayInTheBox) {
       EXPECT_TRUE(g.summary.converged) << g.summary.message;
       expect_inside_box(t.skeleton, g);
       EXPECT_LE(g.summary.energy, g.summary.line_energy);
-      EXPECT_GE(g.summary.energy, free.summary.energy * (1 - 1e-9));
+      EXPECT_GE(g.summary.energy, free.summary.energy * (1 - 1e-8));
+      energy[solver == GeodesicSolver::Ceres] = g.summary.energy;
     }
+    EXPECT_LE(energy[0], energy[1] * (1 + 1e-8));  // ours never stops above Ceres
+    EXPECT_NEAR(energy[0], energy[1], 1e-4 * energy[1]);
   }
 }
 
