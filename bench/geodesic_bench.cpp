@@ -96,6 +96,11 @@ GeodesicOptions options(GeodesicSolver solver, bool exact_hessian = false,
 }
 
 void BM_Geodesic_BlockTridiagonal(benchmark::State& s) { geodesics(s, options(GeodesicSolver::BlockTridiagonal)); }
+void BM_Geodesic_BlockTridiagonal_EveryStep(benchmark::State& s) {  // Ceres' steps: no factor reuse
+  GeodesicOptions o = options(GeodesicSolver::BlockTridiagonal);
+  o.factor_reuse = 0;
+  geodesics(s, o);
+}
 void BM_Geodesic_BlockTridiagonal_Newton(benchmark::State& s) {
   geodesics(s, options(GeodesicSolver::BlockTridiagonal, true));
 }
@@ -109,6 +114,7 @@ void BM_Geodesic_Ceres_DenseNormalCholesky(benchmark::State& s) {
   geodesics(s, options(GeodesicSolver::Ceres, false, CeresLinearSolver::DenseNormalCholesky));
 }
 BENCHMARK(BM_Geodesic_BlockTridiagonal)->Unit(benchmark::kMillisecond)->Iterations(4);
+BENCHMARK(BM_Geodesic_BlockTridiagonal_EveryStep)->Unit(benchmark::kMillisecond)->Iterations(4);
 BENCHMARK(BM_Geodesic_BlockTridiagonal_Newton)->Unit(benchmark::kMillisecond)->Iterations(4);
 BENCHMARK(BM_Geodesic_BlockTridiagonal_Limits)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_Geodesic_Ceres_SparseNormalCholesky)->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -2,10 +2,14 @@
 // references they are judged against: the scalar single-pair loop, the
 // machine's write bandwidth (for the n × n float64 output) and its FMA peak.
 // Items are pairs; bytes are the output's n²·8. Results: bench/README.md.
+// Besides wall-clock rates, "…/core-s" counters divide by the process CPU time
+// (all threads): the per-core rate, which a machine shared with other jobs
+// does not distort the way it distorts wall-clock time.
 //
 //   build-*/bench/bench_pairwise --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
 #include <omp.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -64,6 +68,17 @@ const RowMatrixXd& frames(int n, int step) {
 
 double pairs_of(int n) { return 0.5 * n * (n - 1.0); }
 
+double process_cpu_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+// Sets `name` = amount / (process CPU seconds since `cpu0`).
+void per_core(benchmark::State& state, const char* name, double amount, double cpu0) {
+  state.counters[name] = amount / (process_cpu_seconds() - cpu0);
+}
+
 // The matrix into a reused output (no page faults): args n, threads.
 void matrix_into(benchmark::State& state, Metric metric, int step) {
   const int n = static_cast<int>(state.range(0));
@@ -73,11 +88,15 @@ void matrix_into(benchmark::State& state, Metric metric, int step) {
   o.threads = static_cast<int>(state.range(1));
   Eigen::MatrixXd out(n, n);
   out.setZero();
+  posegeo::pairwise_distances_into(skeleton(), t, out, o);  // warm the scratch memory
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     posegeo::pairwise_distances_into(skeleton(), t, out, o);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
+  per_core(state, "pairs/core-s", state.iterations() * pairs_of(n), cpu0);
+  per_core(state, "GB/core-s", state.iterations() * 8e-9 * n * n, cpu0);
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * pairs_of(n)));
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * 8.0 * n * n));
   state.counters["pairs/s"] = benchmark::Counter(state.iterations() * pairs_of(n), benchmark::Counter::kIsRate);
@@ -88,6 +107,7 @@ void BM_GeodesicApproxMatrix(benchmark::State& state) {
   const auto plan = posegeo::detail::make_line_plan(skeleton());
   const double flops = posegeo::detail::line_flops(plan).per_pair(10);
   state.counters["flop/pair"] = flops;
+  state.counters["GFLOP/core-s"] = state.counters["pairs/core-s"].value * flops * 1e-9;
   state.counters["GFLOP/s"] =
       benchmark::Counter(state.iterations() * pairs_of(static_cast<int>(state.range(0))) * flops * 1e-9,
                          benchmark::Counter::kIsRate);
@@ -110,10 +130,12 @@ void BM_AngleMatrixFresh(benchmark::State& state) {
   posegeo::PairwiseOptions o;
   o.metric = Metric::Angle;
   o.threads = static_cast<int>(state.range(1));
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     Eigen::MatrixXd D = posegeo::pairwise_distances(skeleton(), t, o);
     benchmark::DoNotOptimize(D.data());
   }
+  per_core(state, "pairs/core-s", state.iterations() * pairs_of(n), cpu0);
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * pairs_of(n)));
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * 8.0 * n * n));
 }
@@ -124,6 +146,7 @@ BENCHMARK(BM_AngleMatrixFresh)->Args({4000, 2})->Unit(benchmark::kMillisecond)->
 void scalar_loop(benchmark::State& state, Metric metric) {
   const int n = 200;
   const RowMatrixXd& t = frames(1000, 10);
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     double sum = 0;
     for (int i = 0; i < n; ++i)
@@ -131,6 +154,7 @@ void scalar_loop(benchmark::State& state, Metric metric) {
         sum += posegeo::distance(skeleton(), metric, t.row(i).transpose(), t.row(j).transpose());
     benchmark::DoNotOptimize(sum);
   }
+  per_core(state, "pairs/core-s", state.iterations() * pairs_of(n), cpu0);
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * pairs_of(n)));
   state.counters["pairs/s"] = benchmark::Counter(state.iterations() * pairs_of(n), benchmark::Counter::kIsRate);
 }
@@ -147,7 +171,9 @@ void BM_GeodesicMatrix(benchmark::State& state) {
   posegeo::PairwiseOptions o;
   o.metric = Metric::Geodesic;
   o.threads = static_cast<int>(state.range(0));
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) benchmark::DoNotOptimize(posegeo::pairwise_distances(skeleton(), t, o).data());
+  per_core(state, "pairs/core-s", state.iterations() * pairs_of(20), cpu0);
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * pairs_of(20)));
 }
 BENCHMARK(BM_GeodesicMatrix)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -162,6 +188,7 @@ void BM_WriteBandwidth(benchmark::State& state) {
   std::unique_ptr<double[]> buf(new double[count]);
   std::fill(buf.get(), buf.get() + count, 0.0);
   double value = 1.0;
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
 #pragma omp parallel num_threads(threads)
     {
@@ -176,6 +203,7 @@ void BM_WriteBandwidth(benchmark::State& state) {
     value += 1;
     benchmark::ClobberMemory();
   }
+  per_core(state, "GB/core-s", state.iterations() * 8e-9 * count, cpu0);
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * 8.0 * count));
   state.SetLabel(use_memset ? "memset" : "std::fill");
 }
@@ -183,12 +211,14 @@ BENCHMARK(BM_WriteBandwidth)->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2,
 
 void BM_FirstTouch(benchmark::State& state) {
   const std::size_t count = 4000ull * 4000ull;
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     std::unique_ptr<double[]> buf(new double[count]);
     std::fill(buf.get(), buf.get() + count, 1.0);
     benchmark::DoNotOptimize(buf.get());
     benchmark::ClobberMemory();
   }
+  per_core(state, "GB/core-s", state.iterations() * 8e-9 * count, cpu0);
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * 8.0 * count));
 }
 BENCHMARK(BM_FirstTouch)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -200,6 +230,7 @@ void BM_FmaPeak(benchmark::State& state) {
   for (int i = 0; i < 12; ++i) acc[i] = vd{} + (1.0 + i * 1e-3);
   const vd b = vd{} + 0.999999, c = vd{} + 1e-7;
   const long reps = 10000000;
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     for (long r = 0; r < reps; ++r) {
       for (int i = 0; i < 12; ++i) acc[i] = acc[i] * b + c;  // fused where the target has FMA
@@ -208,6 +239,7 @@ void BM_FmaPeak(benchmark::State& state) {
   double sum = 0;
   for (int i = 0; i < 12; ++i) sum += acc[i][0];
   benchmark::DoNotOptimize(sum);
+  per_core(state, "GFLOP/core-s", state.iterations() * reps * 12.0 * 8 * 2 * 1e-9, cpu0);
   state.counters["GFLOP/s"] =
       benchmark::Counter(state.iterations() * reps * 12.0 * 8 * 2 * 1e-9, benchmark::Counter::kIsRate);
 }

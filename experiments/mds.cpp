@@ -1,5 +1,6 @@
 // Experiment 2 (§3.2, fig. 4): classical MDS under the angle measure and the
 // geodesic approximation.
+#include <algorithm>
 #include <cmath>
 
 #include "experiments.hpp"
@@ -31,9 +32,18 @@ double sign_test_p(int k, int n) {
   return std::min(1.0, 2 * p);
 }
 
+// Centre of the fullest of 20 equal bins on [0, 1] (the first on ties): where the
+// histogram of fig. 4c peaks, the paper's "mode".
+double histogram_mode(const std::vector<double>& v) {
+  int count[20] = {0};
+  for (double x : v) ++count[std::clamp(static_cast<int>(x * 20), 0, 19)];
+  const int best = static_cast<int>(std::max_element(count, count + 20) - count);
+  return (best + 0.5) / 20;
+}
+
 nlohmann::json summary(const std::vector<double>& v) {
   return {{"median", quantile(v, 0.5)}, {"q1", quantile(v, 0.25)}, {"q3", quantile(v, 0.75)},
-          {"mean", mean(v)},            {"values", v}};
+          {"mean", mean(v)},            {"histogram_mode", histogram_mode(v)}, {"values", v}};
 }
 
 }  // namespace

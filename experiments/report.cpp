@@ -248,6 +248,8 @@ std::string format_report(const json& R) {
     md << "| quantity | angle | geodesic-approx | paper |\n|---|---|---|---|\n";
     md << "| median share | " << pct(fc["angle"], "median") << " | " << pct(fc["geodesic-approx"], "median")
        << " | modes near 40 % vs 80 % |\n";
+    md << "| histogram peak (5 % bins) | " << pct(fc["angle"], "histogram_mode") << " | "
+       << pct(fc["geodesic-approx"], "histogram_mode") << " | 40 % vs 80 % |\n";
     md << "| quartiles | " << pct(fc["angle"], "q1") << " – " << pct(fc["angle"], "q3") << " | "
        << pct(fc["geodesic-approx"], "q1") << " – " << pct(fc["geodesic-approx"], "q3") << " | – |\n";
     md << "| Mann–Whitney U, two-sided p | " << sci(get(fc, "mann_whitney_p")) << " (U = "
@@ -412,9 +414,10 @@ std::string format_report(const json& R) {
     md << "\n";
   }
   if (fc.is_object() && fc.contains("angle")) {
-    md << "* **First-component share (§3.2).** Medians " << pct(fc["angle"], "median") << " (angle) and "
-       << pct(fc["geodesic-approx"], "median") << " (geodesic-approx) against modes near 40 % and 80 % in the "
-          "paper; the direction and the significance agree (p = "
+    md << "* **First-component share (§3.2).** Histogram peaks at " << pct(fc["angle"], "histogram_mode")
+       << " (angle) and " << pct(fc["geodesic-approx"], "histogram_mode") << " (geodesic-approx), medians "
+       << pct(fc["angle"], "median") << " and " << pct(fc["geodesic-approx"], "median")
+       << ", against modes near 40 % and 80 % in the paper; the direction and the significance agree (p = "
        << sci(get(fc, "mann_whitney_p")) << "). Our set of trials is not the paper's (it used the whole CMU "
           "database), and the trials here are down-sampled.\n";
   }

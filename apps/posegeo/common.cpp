@@ -26,8 +26,11 @@ std::optional<std::string> own_asf(const std::string& motion_path) {
   fs::path p(motion_path);
   fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
   std::string stem = p.filename().string();
+  // CMU naming: SUBJECT_TRIAL.amc beside SUBJECT.asf (digits only, so other
+  // files that merely share a prefix are not taken for a skeleton).
   auto us = stem.find('_');
-  if (us != std::string::npos) {
+  if (us != std::string::npos && us > 0 &&
+      stem.find_first_not_of("0123456789") == us) {
     fs::path candidate = dir / (stem.substr(0, us) + ".asf");
     if (fs::is_regular_file(candidate, ec)) return candidate.string();
   }

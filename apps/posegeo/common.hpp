@@ -18,8 +18,8 @@ using Json = nlohmann::ordered_json;
 
 bool is_bvh(const std::string& path);
 
-// The ASF that sits beside an AMC motion (subjects/16/16_35.amc.gz -> subjects/16/16.asf,
-// or the only .asf in its folder); nullopt when there is none.
+// The ASF that sits beside an AMC motion (CMU naming: subjects/16/16_35.amc.gz ->
+// subjects/16/16.asf, or the only .asf in its folder); nullopt when there is none.
 std::optional<std::string> own_asf(const std::string& motion_path);
 
 // Loads motions onto ONE reference skeleton (conventions.md, cross-subject work): an

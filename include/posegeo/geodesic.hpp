@@ -1,7 +1,13 @@
 #pragma once
 // The geodesic on the kinematic manifold M = {F(θ)}: the discrete curve θ₀…θ_N
 // (ends fixed) minimising E = Σₙ ‖F(θₙ₋₁) − F(θₙ)‖², started from the straight
-// line, by a trust-region method (Ceres). Shaped after Ceres' Options/Summary.
+// line, by a trust-region method (Ceres, or posegeo's own on the same problem;
+// see GeodesicSolver). Shaped after Ceres' Options/Summary.
+//
+// geodesic() throws UsageError on invalid options, on poses of the wrong size or
+// with non-finite angles. It never returns a curve with more energy than the
+// line; singular or flat problems stop with a status (max_iterations bounds
+// every solve). Thread-safe: callers parallelise over pairs.
 #include <Eigen/Core>
 #include <string>
 #include <string_view>
@@ -25,7 +31,7 @@ std::string_view geodesic_solver_name(GeodesicSolver solver);
 GeodesicSolver parse_geodesic_solver(std::string_view name);
 
 struct GeodesicOptions {
-  int segments = 10;          // N ≥ 1 (at most 1000000)
+  int segments = 10;          // N ≥ 1 (at most 10000)
   bool limits = false;        // interior points inside [min(lo,θ₀,θ_N), max(hi,θ₀,θ_N)] per dof
   int max_iterations = 200;   // trust-region steps
   // Converged when a step changes E by less than this fraction (Ceres' test).
@@ -59,7 +65,11 @@ struct GeodesicSummary {
   int iterations = 0;
   int successful_steps = 0;  // of those, the accepted ones
   bool converged = false;
-  std::string status;      // "converged", "max_iterations", "identical_poses", "failed"
+  // "converged" (a tolerance was met, or nothing was left to move: N = 1, or F
+  // constant along the line), "max_iterations", "identical_poses" (a == b: the
+  // constant curve, no solve), "failed" (the solver gave up, or its curve had more
+  // energy than the line, which is then returned).
+  std::string status;
   std::string message;     // the solver's own words
   double seconds = 0;      // the solve alone
 };

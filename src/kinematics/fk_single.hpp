@@ -31,12 +31,13 @@
 
 namespace posegeo::detail {
 
-typedef double vec4 __attribute__((vector_size(32)));
-
-// Without AVX, GCC notes that passing vec4 by value has another ABI; these
-// helpers are always inlined, so no call ever passes one.
-#pragma GCC diagnostic push
+// Without AVX, GCC notes that passing a vec4 by value has another ABI; all
+// functions here taking or returning one are inlined, so no call ever does.
+// (The note comes where templates are instantiated, at the end of the including
+// file, so it stays off for the rest of that file: private kinematics sources.)
 #pragma GCC diagnostic ignored "-Wpsabi"
+
+typedef double vec4 __attribute__((vector_size(32)));
 
 [[gnu::always_inline]] inline vec4 vload(const double* p) {
   vec4 v;
@@ -67,8 +68,6 @@ inline std::size_t single_axes_size(const Skeleton& s) { return kPad * static_ca
   qi = vmadd(vc, a, vs * b);
   qj = vmadd(vc, b, -(vs * a));
 }
-
-#pragma GCC diagnostic pop
 
 // v ← R_a(θ)·v: v_i' = c·v_i − s·v_j, v_j' = s·v_i + c·v_j.
 template <int A>
@@ -120,7 +119,7 @@ void fk_single(const Skeleton& s, const double* __restrict sn, const double* __r
       for (int k = nd - 1; k >= 0; --k) {
         // R_k turns about its own axis, so that column of Q_parent·K·R_n·…·R_k is
         // the world axis of dof k.
-        double* w = axes + kPad * (B.dof_offset + k);
+        [[maybe_unused]] double* w = kAxes ? axes + kPad * (B.dof_offset + k) : nullptr;
         switch (dofs[k]) {
           case Axis::X:
             turn_columns(q[1], q[2], sb[k], cb[k]);

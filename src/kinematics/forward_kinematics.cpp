@@ -92,10 +92,13 @@ void forward_kinematics_batch(const Skeleton& s, const Eigen::Ref<const RowMatri
   scratch.get({W * nd, W * nd, W * nd, W * detail::batch_frames_size(s), W * detail::batch_positions_size(s)}, a);
   auto [th, sn, cs, frames, pos] = a;
   const Eigen::Index poses = thetas.rows();
-  for (Eigen::Index p0 = 0; p0 < poses; p0 += W) {
+  // Full blocks of W lanes; a short last block, padded with copies of its last
+  // pose, when it fills at least half the lanes, else pose by pose (the
+  // single-pose pass computes the same bits).
+  const Eigen::Index blocked = poses % W >= W / 2 ? poses : poses - poses % W;
+  for (Eigen::Index p0 = 0; p0 < blocked; p0 += W) {
     const int lanes = static_cast<int>(std::min<Eigen::Index>(W, poses - p0));
-    // Transpose to [dof][lane]; a short last block repeats its last pose.
-    for (int l = 0; l < W; ++l) {
+    for (int l = 0; l < W; ++l) {  // transpose to [dof][lane]
       const double* row = thetas.data() + (p0 + std::min(l, lanes - 1)) * thetas.outerStride();
       for (std::size_t k = 0; k < nd; ++k) th[k * W + l] = row[k];
     }
@@ -105,6 +108,11 @@ void forward_kinematics_batch(const Skeleton& s, const Eigen::Ref<const RowMatri
       double* row = out.data() + (p0 + l) * out.outerStride();
       for (int e = 0; e < m; ++e) row[e] = pos[e * W + l];
     }
+  }
+  for (Eigen::Index p = blocked; p < poses; ++p) {  // (reuses the scratch: the blocks are done)
+    Eigen::Map<const Eigen::VectorXd> theta(thetas.data() + p * thetas.outerStride(), s.dofs);
+    Eigen::Map<Eigen::VectorXd> F(out.data() + p * out.outerStride(), m);
+    forward_kinematics(s, theta, F);
   }
 }
 

@@ -4,6 +4,9 @@
 // below b's end about the line through b's start point p_s, so
 //   ∂p_j/∂θ_k = w_k × (p_j − p_s)  for every joint j in that subtree, 0 elsewhere.
 // fk_single<kAxes> yields every w_k with the positions in one pass.
+// GCC 12 flags Eigen's AVX-512 product kernel (used by metric_tensor) with
+// false -Wmaybe-uninitialized warnings.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/Core>
 #include <stdexcept>
 #include <string>

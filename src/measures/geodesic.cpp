@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "geodesic_solvers.hpp"
 #include "measure_checks.hpp"
@@ -55,9 +56,9 @@ GeodesicSolver parse_geodesic_solver(std::string_view name) {
 }
 
 bool GeodesicOptions::IsValid(std::string* error) const {
-  if (segments < 1 || segments > detail::kMaxSegments)
-    return fail(error, "segments must be between 1 and " + std::to_string(detail::kMaxSegments) + ", not " +
-                           std::to_string(segments));
+  if (segments < 1 || segments > detail::kMaxGeodesicSegments)
+    return fail(error, "segments must be between 1 and " + std::to_string(detail::kMaxGeodesicSegments) +
+                           " for the geodesic, not " + std::to_string(segments));
   if (max_iterations < 1) return fail(error, "max_iterations must be at least 1");
   if (factor_reuse < 0) return fail(error, "factor_reuse must be >= 0");
   const std::pair<const char*, double> tolerances[] = {{"function_tolerance", function_tolerance},
@@ -126,8 +127,14 @@ Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
   // a + (n/N)(b − a) never puts the start outside it.
   Eigen::VectorXd lower, upper;
   if (options.limits) {
-    lower = s.lower_limits().cwiseMin(g.curve.colwise().minCoeff().transpose());
-    upper = s.upper_limits().cwiseMax(g.curve.colwise().maxCoeff().transpose());
+    lower = s.lower_limits();
+    upper = s.upper_limits();
+    for (int k = 0; k < s.dofs; ++k) {  // a NaN limit is no limit
+      if (std::isnan(lower[k])) lower[k] = -std::numeric_limits<double>::infinity();
+      if (std::isnan(upper[k])) upper[k] = std::numeric_limits<double>::infinity();
+    }
+    lower = lower.cwiseMin(g.curve.colwise().minCoeff().transpose());
+    upper = upper.cwiseMax(g.curve.colwise().maxCoeff().transpose());
   }
   Eigen::VectorXd F0 = forward_kinematics(s, a), FN = forward_kinematics(s, b);
   detail::GeodesicProblem problem{s,       g.curve, F0, FN, options.limits ? &lower : nullptr,

@@ -34,8 +34,10 @@
 namespace posegeo::detail {
 namespace {
 
-// Constants of Ceres' trust-region minimiser and Levenberg–Marquardt strategy.
-constexpr double kInitialRadius = 1e4, kMaxRadius = 1e16, kMinRadius = 1e-32;
+// Constants of Ceres' trust-region minimiser and Levenberg–Marquardt strategy
+// (the radius capped at 1e10 as in geodesic_ceres.cpp, where 1e16 lets JᵀJ go
+// numerically singular).
+constexpr double kInitialRadius = 1e4, kMaxRadius = 1e10, kMinRadius = 1e-32;
 constexpr double kMinDiagonal = 1e-6, kMaxDiagonal = 1e32;
 constexpr double kMinRelativeDecrease = 1e-3;
 constexpr int kMaxConsecutiveInvalidSteps = 5;
@@ -194,14 +196,12 @@ class Solver {
     const int max_reuse = (bounded_ || newton_) ? 0 : o.factor_reuse;
     double radius = kInitialRadius, decrease_factor = 2.0;
     int invalid_in_a_row = 0, reused = 0;
-    bool factor_current = false;  // L, C factorise the H + μD of this point and radius
-    bool may_reuse = false;       // L, C factorise an earlier point's: a step from them may be tried
+    bool may_reuse = false;  // L, C factorise an earlier point's H + μD: try a step from them
     double x_norm = X_.middleRows(1, N_ - 1).norm();
     auto reject = [&] {
       ++r.iterations;
       radius /= decrease_factor;
       decrease_factor *= 2;
-      factor_current = false;
     };
     while (true) {
       if (r.iterations >= o.max_iterations) {
@@ -211,7 +211,7 @@ class Solver {
       }
       if (radius < kMinRadius) return done(r, "Minimum trust region radius reached.");
       const double mu = 1.0 / radius;
-      const bool stale = may_reuse && !factor_current;
+      const bool stale = may_reuse;
       bool with_curvature = newton_ && !stale;
       bool valid;
       if (stale) {
@@ -221,7 +221,6 @@ class Solver {
         if (bounded_) find_active_bounds(mu);
         valid = solve_step(mu, with_curvature);
         if (!valid && with_curvature) valid = solve_step(mu, with_curvature = false);
-        factor_current = valid && !with_curvature;
       }
       if (!valid) {
         if (stale) {  // try again with a fresh factorisation
@@ -275,8 +274,7 @@ class Solver {
         evaluate_derivatives();
         // The factor in hand may serve the next step while the model keeps proving good.
         reused = stale ? reused + 1 : 0;
-        may_reuse = rho > 0.75 && reused < max_reuse && (factor_current || stale);
-        factor_current = false;
+        may_reuse = rho > 0.75 && reused < max_reuse && !with_curvature;
         if (gradient_max_norm() <= o.gradient_tolerance) return done(r, "Gradient tolerance reached.");
       } else if (stale) {
         ++r.iterations;  // a stale step failed or was too small: the next one is fresh, the radius stays

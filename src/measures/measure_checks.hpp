@@ -9,8 +9,11 @@
 
 namespace posegeo::detail {
 
-// The largest N accepted: (N + 1) poses are held or evaluated per pair.
+// The largest N accepted: (N + 1) poses are evaluated per pair. The geodesic
+// holds about 80 KB per segment for a CMU skeleton (the Hessian's blocks), so
+// it takes fewer.
 inline constexpr int kMaxSegments = 1000000;
+inline constexpr int kMaxGeodesicSegments = 10000;
 
 inline void check_pose(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta, const char* what) {
   if (theta.size() != s.dofs)

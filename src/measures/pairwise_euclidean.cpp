@@ -142,12 +142,13 @@ std::size_t tile(const Tables& t, const Shape& sh, std::ptrdiff_t r0, std::ptrdi
   const std::ptrdiff_t r1 = std::min<std::ptrdiff_t>(r0 + kTile, sh.rows);
   const std::ptrdiff_t c1 = std::min<std::ptrdiff_t>(c0 + kTile, sh.cols);
   const int dims = static_cast<int>(t.cols.size());
-  for (std::ptrdiff_t rb = r0; rb < r1; rb += kLanes) {
-    for (std::ptrdiff_t cb = c0; cb < c1; cb += kR) {
-      if (sh.symmetric && rb >= cb + kR - 1) continue;  // the block holds no r < c
-      const double* B[kR];
-      for (int i = 0; i < kR; ++i)
-        B[i] = t.bcast + std::min<std::ptrdiff_t>(cb + i, t.bcast_rows - 1) * t.bcast_stride;
+  // Columns outer: the direct stores then run down eight columns in sequence.
+  for (std::ptrdiff_t cb = c0; cb < c1; cb += kR) {
+    const double* B[kR];
+    for (int i = 0; i < kR; ++i)
+      B[i] = t.bcast + std::min<std::ptrdiff_t>(cb + i, t.bcast_rows - 1) * t.bcast_stride;
+    for (std::ptrdiff_t rb = r0; rb < r1; rb += kLanes) {
+      if (sh.symmetric && rb >= cb + kR - 1) break;  // this and later blocks hold no r < c
       micro_kernel(t.panel(rb), kLanes, B, t.cols.data(), dims, acc);
       pairs += store_block(sh, rb, cb, acc);
     }

@@ -90,7 +90,7 @@ TEST(GeodesicOptions, IsValid) {
   };
   EXPECT_FALSE(bad([](GeodesicOptions& o) { o.segments = 0; }));
   EXPECT_FALSE(bad([](GeodesicOptions& o) { o.segments = -1; }));
-  EXPECT_FALSE(bad([](GeodesicOptions& o) { o.segments = 2000000; }));
+  EXPECT_FALSE(bad([](GeodesicOptions& o) { o.segments = 20000; }));
   EXPECT_FALSE(bad([](GeodesicOptions& o) { o.max_iterations = 0; }));
   EXPECT_FALSE(bad([](GeodesicOptions& o) { o.function_tolerance = -1e-3; }));
   EXPECT_FALSE(bad([](GeodesicOptions& o) { o.gradient_tolerance = std::nan(""); }));

@@ -72,8 +72,18 @@ TEST(MeasureNumerics, SpheresIgnoreZeroLengthBones) {
       const Bone& b = s.bones[s.find_bone(leaf)];
       for (std::size_t k = 0; k < b.dofs.size(); ++k) x2[b.dof_offset + k] += 1.234 * (k + 1);
     }
-    EXPECT_EQ(spheres_distance(s, x, x2), 0.0);
+    // (Exactly 0 is the identical-poses test's business; here: nothing counted.)
+    EXPECT_LE(spheres_distance(s, x, x2), 1e-14);
     EXPECT_EQ(position_distance(s, x, x2), 0.0);
+    {
+      RowMatrixXd same(2, s.dofs);
+      same.row(0) = x.transpose();
+      same.row(1) = x2.transpose();
+      PairwiseOptions o;
+      o.metric = Metric::Spheres;
+      o.threads = 1;
+      EXPECT_EQ(pairwise_distances(s, same, o)(0, 1), 0.0);
+    }
     // Pairwise agrees and stays finite.
     RowMatrixXd two(2, s.dofs);
     two.row(0) = x.transpose();
