@@ -35,7 +35,9 @@ namespace posegeo::detail {
 // functions here taking or returning one are inlined, so no call ever does.
 // (The note comes where templates are instantiated, at the end of the including
 // file, so it stays off for the rest of that file: private kinematics sources.)
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wpsabi"
+#endif
 
 typedef double vec4 __attribute__((vector_size(32)));
 

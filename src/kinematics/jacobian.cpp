@@ -6,7 +6,9 @@
 // fk_single<kAxes> yields every w_k with the positions in one pass.
 // GCC 12 flags Eigen's AVX-512 product kernel (used by metric_tensor) with
 // false -Wmaybe-uninitialized warnings.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <Eigen/Core>
 #include <stdexcept>
 #include <string>

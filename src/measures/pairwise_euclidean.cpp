@@ -3,7 +3,7 @@
 // d(x, y) = sqrt(Σ_k (x_k − y_k)²) from direct differences, never from
 // ‖x‖² + ‖y‖² − 2x·y (which cancels catastrophically for close rows and does
 // not give exact zeros). Layout: the output-row set is packed once into panels
-// of 16 rows, [panel][k][16 rows], so eight consecutive rows fill one vector and
+// of 16 rows (AVX-512), [panel][k][16 rows], so eight consecutive rows fill one vector and
 // a micro-block reads one contiguous few-KiB panel (a [k][row] table would put
 // every k on its own page); the output-column set is read in place and broadcast. A register-blocked micro-kernel computes a block
 // of 16 output rows × 8 output columns (16 accumulators) inside square tiles of
@@ -27,9 +27,15 @@ namespace {
 
 using namespace simd;
 
-constexpr int kR = 8;           // output columns per micro-block (broadcast rows)
-constexpr int kV = 2;           // vectors of output rows per micro-block
-constexpr int kLanes = kV * W;  // 16
+constexpr int kR = 8;  // output columns per micro-block (broadcast rows)
+// Vectors of output rows per micro-block: kR·kV accumulators must stay in
+// registers (32 with AVX-512; a vector is 2 or 4 registers on narrower targets).
+#if defined(__AVX512F__)
+constexpr int kV = 2;
+#else
+constexpr int kV = 1;
+#endif
+constexpr int kLanes = kV * W;  // output rows per micro-block and panel
 constexpr int kTile = 96;       // tile edge, a multiple of kR and kLanes
 static_assert(W == 8 && kR == W, "the mirror transposes 8 × 8 blocks");
 static_assert(kTile % kR == 0 && kTile % kLanes == 0);
