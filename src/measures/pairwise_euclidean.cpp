@@ -3,14 +3,15 @@
 // d(x, y) = sqrt(Σ_k (x_k − y_k)²) from direct differences, never from
 // ‖x‖² + ‖y‖² − 2x·y (which cancels catastrophically for close rows and does
 // not give exact zeros). Layout: the output-row set is packed once into panels
-// of 16 rows (AVX-512), [panel][k][16 rows], so eight consecutive rows fill one vector and
-// a micro-block reads one contiguous few-KiB panel (a [k][row] table would put
-// every k on its own page); the output-column set is read in place and broadcast. A register-blocked micro-kernel computes a block
-// of 16 output rows × 8 output columns (16 accumulators) inside square tiles of
+// of kLanes rows, [panel][k][row], so consecutive rows fill a vector and a
+// micro-block reads one contiguous few-KiB panel (a [k][row] table would put
+// every k on its own page); the output-column set is read in place and
+// broadcast. A register-blocked micro-kernel computes kLanes output rows × 8
+// output columns (with AVX-512: 16 × 8, 16 accumulators) inside square tiles of
 // 96 × 96, which are the parallel tasks. Results go out as whole vectors: down
-// the column-major matrix directly, and — symmetric case — across, after an
-// 8 × 8 in-register transpose, so the mirrored half is written in full cache
-// lines too. Columns that are the same in every row contribute exact zeros and
+// the column-major matrix directly, and — symmetric case, AVX-512 — across,
+// after an 8 × 8 in-register transpose, so the mirrored half is written in full
+// cache lines too. Columns that are the same in every row contribute exact zeros and
 // are skipped (the root and the dof-less hip joints of F, say), which leaves
 // every sum unchanged bit for bit.
 #include <Eigen/Core>
@@ -37,7 +38,6 @@ constexpr int kV = 1;
 #endif
 constexpr int kLanes = kV * W;  // output rows per micro-block and panel
 constexpr int kTile = 96;       // tile edge, a multiple of kR and kLanes
-static_assert(W == 8 && kR == W, "the mirror transposes 8 × 8 blocks");
 static_assert(kTile % kR == 0 && kTile % kLanes == 0);
 
 // Columns not constant over the rows of a (and b).
@@ -94,6 +94,7 @@ struct Tables {
     for (int v = 0; v < kV; ++v) out[i][v] = vsqrt(acc[i][v]);
 }
 
+#if POSEGEO_LANES == 8
 #define POSEGEO_SHUFFLE(a, b, ...) __builtin_shufflevector(a, b, __VA_ARGS__)
 // r[i][j] → r[j][i] for an 8 × 8 block.
 POSEGEO_INLINE void transpose8(vd (&r)[8]) {
@@ -120,6 +121,7 @@ POSEGEO_INLINE void transpose8(vd (&r)[8]) {
   r[7] = POSEGEO_SHUFFLE(d3, f3, 4, 5, 6, 7, 12, 13, 14, 15);
 }
 #undef POSEGEO_SHUFFLE
+#endif
 
 // Stores one block (rows rb…rb+15, columns cb…cb+7); returns the pairs stored.
 std::size_t store_block(const Shape& sh, std::ptrdiff_t rb, std::ptrdiff_t cb, vd (&acc)[kR][kV]) {
@@ -131,13 +133,21 @@ std::size_t store_block(const Shape& sh, std::ptrdiff_t rb, std::ptrdiff_t cb, v
   }
   for (int i = 0; i < kR; ++i)
     for (int v = 0; v < kV; ++v) store(&sh.out(rb + v * W, cb + i), acc[i][v]);
-  if (sh.symmetric)
+  if (sh.symmetric) {
+#if POSEGEO_LANES == 8
+    static_assert(kR == W);
     for (int v = 0; v < kV; ++v) {
       vd t[8];
       for (int i = 0; i < kR; ++i) t[i] = acc[i][v];
       transpose8(t);  // t[l] = the 8 columns of output row rb + 8v + l
       for (int l = 0; l < W; ++l) store(&sh.out(cb, rb + v * W + l), t[l]);
     }
+#else
+    for (int v = 0; v < kV; ++v)
+      for (int l = 0; l < W; ++l)
+        for (int i = 0; i < kR; ++i) sh.out(cb + i, rb + v * W + l) = acc[i][v][l];
+#endif
+  }
   return kLanes * kR;
 }
 

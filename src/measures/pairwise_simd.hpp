@@ -1,12 +1,13 @@
 #pragma once
-// Eight float64 lanes for the pairwise kernels (private to src/measures).
+// The float64 lanes of the pairwise kernels (private to src/measures).
 //
-// GCC/Clang vector extensions: portable C++ (no intrinsics), lowered to one
-// AVX-512 register with -march=native here, to two AVX2 or four SSE2 registers
+// GCC/Clang vector extensions: portable C++, no intrinsics needed. One vector
+// is one register of the widest kind the target has: 8 lanes with AVX-512
+// (-march=native here), 4 with AVX, 2 with SSE2 (POSEGEO_NATIVE=OFF) or
 // elsewhere. Every operation is lane-wise, so a lane's result never depends on
 // what the other lanes hold: a pair's distance is the same bits whichever lane,
-// group or thread computes it. a·b + c is written as such; the compiler fuses it
-// where the target has FMA (GCC's default -ffp-contract=fast for C++).
+// group or thread computes it. a·b + c is written as such; the compiler fuses
+// it where the target has FMA (GCC's default -ffp-contract=fast for C++).
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -14,16 +15,24 @@
 #include <immintrin.h>
 #endif
 
+#if defined(__AVX512F__)
+#define POSEGEO_LANES 8
+#elif defined(__AVX__)
+#define POSEGEO_LANES 4
+#else
+#define POSEGEO_LANES 2
+#endif
+
 namespace posegeo::detail::simd {
 
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"  // 64-byte vectors without AVX-512: ABI note only
+#pragma GCC diagnostic ignored "-Wpsabi"  // vectors wider than the target's: ABI note only
 #endif
 
-inline constexpr int W = 8;  // lanes
-typedef double vd __attribute__((vector_size(8 * W)));
-typedef std::int64_t vi __attribute__((vector_size(8 * W)));  // masks: all ones / zeros per lane
+inline constexpr int W = POSEGEO_LANES;  // lanes
+typedef double vd __attribute__((vector_size(8 * POSEGEO_LANES)));
+typedef std::int64_t vi __attribute__((vector_size(8 * POSEGEO_LANES)));  // masks: all ones / zeros per lane
 
 #define POSEGEO_INLINE [[gnu::always_inline]] inline
 
@@ -41,29 +50,14 @@ POSEGEO_INLINE vd select(vi mask, vd yes, vd no) {
 // √x per lane (x ≥ 0). The generic loop keeps errno handling and stays scalar,
 // hence the x86 forms.
 POSEGEO_INLINE vd vsqrt(vd x) {
-#if defined(__AVX512F__)
+#if POSEGEO_LANES == 8 && defined(__AVX512F__)
   // (the masked form: GCC 12 warns about _mm512_sqrt_pd's undefined source)
   const __m512d m = reinterpret_cast<__m512d>(x);
   return reinterpret_cast<vd>(_mm512_mask_sqrt_pd(m, 0xFF, m));
-#elif defined(__AVX__) || defined(__SSE2__)
-#if defined(__AVX__)
-  using half = __m256d;
-  constexpr int parts = 2;
-#else
-  using half = __m128d;
-  constexpr int parts = 4;
-#endif
-  half h[parts];
-  std::memcpy(h, &x, sizeof x);
-  for (int k = 0; k < parts; ++k) {
-#if defined(__AVX__)
-    h[k] = _mm256_sqrt_pd(h[k]);
-#else
-    h[k] = _mm_sqrt_pd(h[k]);
-#endif
-  }
-  std::memcpy(&x, h, sizeof x);
-  return x;
+#elif POSEGEO_LANES == 4 && defined(__AVX__)
+  return reinterpret_cast<vd>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(x)));
+#elif POSEGEO_LANES == 2 && defined(__SSE2__)
+  return reinterpret_cast<vd>(_mm_sqrt_pd(reinterpret_cast<__m128d>(x)));
 #else
   vd r;
   for (int l = 0; l < W; ++l) r[l] = std::sqrt(x[l]);
