@@ -90,7 +90,7 @@ LineFlops line_flops(const LinePlan& p) {
     f.point += 3 * (op + fma);  // segment: difference, squared sum
   }
   f.point += 2 * op + op;       // x + y + z, √, running sum
-  // Per dof: end − start, ÷N, sincos (reduction 4 FMA + 2 ops, kernels 12 FMA + 8 ops).
+  // Per dof: end − start, ·(1/N), sincos (reduction 4 FMA + 2 ops, kernels 12 FMA + 8 ops).
   f.setup = p.dofs * (2 * op + 4 * fma + 2 * op + 12 * fma + 8 * op);
   f.last = p.moving.size() * 3 * (op + fma) + 3 * op;
   return f;
@@ -155,7 +155,7 @@ POSEGEO_INLINE void add_mul(const vd* base, const M& A, const V& v, vd& p0, vd& 
     if (!st.leaf) {
       // Q = Q_parent·K·R_n·…·R_1 in registers, right-multiplied from the last dof to the first.
       vd Q[9];
-      const vd* Qp = frames + 9 * st.parent_slot;
+      const vd* Qp = st.parent_slot >= 0 ? frames + 9 * st.parent_slot : nullptr;
       switch (st.frame) {
         case LineStep::Frame::kFixed:
           for (int e = 0; e < 9; ++e) Q[e] = splat(st.C[e]);
