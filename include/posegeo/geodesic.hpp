@@ -35,9 +35,9 @@ struct GeodesicOptions {
   bool limits = false;        // interior points inside [min(lo,θ₀,θ_N), max(hi,θ₀,θ_N)] per dof
   int max_iterations = 200;   // trust-region steps
   // Converged when a step changes E by less than this fraction (Ceres' test).
-  // 1e-9 puts the length within ~1e-9 (relative) of the 1e-12 answer, in about
-  // two thirds of the iterations.
-  double function_tolerance = 1e-9;
+  // 1e-8 puts the ratio within 5e-8 of the fully converged one on CMU pairs
+  // (1e-12 takes twice the iterations for digits nobody reads).
+  double function_tolerance = 1e-8;
   double gradient_tolerance = 1e-12;  // max-norm of the (projected) gradient of E/2
   double parameter_tolerance = 1e-12;  // step norm relative to ‖θ₁…θ_{N−1}‖
   GeodesicSolver solver = GeodesicSolver::BlockTridiagonal;

@@ -15,10 +15,21 @@ struct PairwiseOptions {
   Metric metric = Metric::GeodesicApprox;
   int segments = 10;
   bool limits = false;  // geodesic only
-  int threads = 0;      // 0 = all cores
-  // Called now and then from one thread with (pairs done, pairs in all).
+  int threads = 0;      // 0 = all cores (omp_get_max_threads())
+  // Called now and then from one thread with (pairs done, pairs in all): from the
+  // calling thread, first (0, all), then at most every 0.1 s between blocks of
+  // work, last (all, all). An exception it throws stops the computation and
+  // reaches the caller.
   std::function<void(std::size_t, std::size_t)> progress;
 };
+
+// Every entry is computed by the same instructions whichever thread computes
+// it, so the matrices are the same bits for any thread count; each pair is
+// evaluated from its lexicographically smaller pose, so d(a, b) = d(b, a)
+// exactly and cross_distances(X, X) equals pairwise_distances(X) bit for bit.
+// The results agree with the single-pair measures (measures.hpp) to rounding.
+// Throws UsageError when a pose does not have s.dofs angles or has a non-finite
+// one, when segments is out of range (geodesic-approx, geodesic) or threads < 0.
 
 // Symmetric n × n matrix of the measure between the rows of `thetas` (n × dofs), zero diagonal.
 Eigen::MatrixXd pairwise_distances(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas,

@@ -18,17 +18,17 @@
 // factorisation (the new gradient, the old H + μD: a "chord" step, checked by the
 // same ratio ρ of actual to predicted decrease with the current J): assembling and
 // factorising H is nine tenths of a step's cost, and near the solution H barely
-// changes. A stale step that fails, or is too small to judge convergence by, is
-// followed by a fresh one; only fresh steps end the solve.
+// changes. A stale step that fails is followed by a fresh one; a small one ends
+// the solve only if its predicted decrease is as small (else a fresh step judges).
 #include <Eigen/Cholesky>
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <vector>
 
 #include "geodesic_curvature.hpp"
 #include "geodesic_solvers.hpp"
+#include "geodesic_structure.hpp"
 #include "posegeo/kinematics.hpp"
 
 namespace posegeo::detail {
@@ -41,114 +41,6 @@ constexpr double kInitialRadius = 1e4, kMaxRadius = 1e10, kMinRadius = 1e-32;
 constexpr double kMinDiagonal = 1e-6, kMaxDiagonal = 1e32;
 constexpr double kMinRelativeDecrease = 1e-3;
 constexpr int kMaxConsecutiveInvalidSteps = 5;
-
-// Rows of J that only some of a subtree's dofs move: the joints of a chain of
-// bones between two branchings depend on the dofs of the bones from the root to
-// the chain's end alone (a chain joins the one above it where that is cheaper).
-struct RowGroup {
-  std::vector<int> rows, cols;       // rows of F and dofs of θ (global indices)
-  std::vector<int> local;            // cols as indices into the subtree's dofs, ascending
-  std::vector<Eigen::MatrixXd> J;    // per interior pose: J(rows, cols)
-  std::vector<Eigen::VectorXd> Jx;   // per interior pose: J·x for the x at hand
-  Eigen::MatrixXd product;           // cols × cols
-  Eigen::VectorXd in, out, u;        // cols-, cols-, rows-sized scratch
-};
-
-// One subtree of the root that has dofs.
-struct Component {
-  std::vector<int> dofs;  // ascending
-  std::vector<RowGroup> groups;
-  // Per interior pose (index n − 1): the Gauss–Newton diagonal block 2JᵀJ and the
-  // curvature block S (lower triangles), the off-diagonal −JₙᵀJₙ₊₁, the factor
-  // workspace L and Lᵢ⁻¹Bᵢ; gradient Jᵀr, step, H·v.
-  std::vector<Eigen::MatrixXd> A, S, B, L, C;
-  std::vector<Eigen::VectorXd> g, x, Hv;
-  // With bounds: 1 where a variable is free, 0 where it is held, and the held ones' steps.
-  std::vector<Eigen::VectorXd> free, fixed;
-};
-
-// Chains of bones between branchings, each with the dofs on its path from the
-// root; a chain joins its parent chain when the bigger products cost less than
-// a separate group (kGroupCost, in multiply-adds, stands for a group's overhead).
-std::vector<RowGroup> row_groups(const Skeleton& s, const std::vector<bool>& in) {
-  constexpr double kGroupCost = 2000;
-  const int nb = s.num_bones();
-  std::vector<int> children(nb, 0), chain(nb, -1), chain_parent;
-  for (int b = 0; b < nb; ++b)
-    if (s.bones[b].parent >= 0) ++children[s.bones[b].parent];
-  std::vector<std::vector<int>> chain_bones;
-  for (int b : s.order) {  // parents first
-    if (!in[b]) continue;
-    const int p = s.bones[b].parent;
-    if (p < 0 || children[p] >= 2) {
-      chain[b] = static_cast<int>(chain_bones.size());
-      chain_bones.emplace_back();
-      chain_parent.push_back(p < 0 ? -1 : chain[p]);
-    } else {
-      chain[b] = chain[p];
-    }
-    chain_bones[chain[b]].push_back(b);
-  }
-  const int nc = static_cast<int>(chain_bones.size());
-  std::vector<std::vector<int>> rows(nc), cols(nc);
-  for (int c = 0; c < nc; ++c) {
-    for (int b : chain_bones[c])
-      for (int r = 0; r < 3; ++r) rows[c].push_back(3 * (b + 1) + r);
-    for (int b = chain_bones[c].back(); b >= 0; b = s.bones[b].parent)
-      for (std::size_t q = 0; q < s.bones[b].dofs.size(); ++q)
-        cols[c].push_back(s.bones[b].dof_offset + static_cast<int>(q));
-    std::sort(cols[c].begin(), cols[c].end());
-  }
-  // Deepest chains first, so a chain's merged children are in it when it is judged.
-  std::vector<bool> merged(nc, false);
-  for (int c = nc - 1; c >= 0; --c) {
-    const int p = chain_parent[c];
-    if (p < 0) continue;
-    std::vector<int> joined;
-    std::set_union(cols[p].begin(), cols[p].end(), cols[c].begin(), cols[c].end(), std::back_inserter(joined));
-    const double u = joined.size(), rp = rows[p].size(), rc = rows[c].size();
-    const double cp = cols[p].size(), cc = cols[c].size();
-    if (rp * (u * u - cp * cp) + rc * (u * u - cc * cc) > kGroupCost) continue;
-    rows[p].insert(rows[p].end(), rows[c].begin(), rows[c].end());
-    cols[p] = std::move(joined);
-    merged[c] = true;
-  }
-  std::vector<RowGroup> out;
-  for (int c = 0; c < nc; ++c) {
-    if (merged[c] || cols[c].empty()) continue;  // a chain without dofs above it does not move
-    RowGroup g;
-    g.rows = std::move(rows[c]);
-    g.cols = std::move(cols[c]);
-    out.push_back(std::move(g));
-  }
-  return out;
-}
-
-std::vector<Component> split_at_root(const Skeleton& s) {
-  const int nb = s.num_bones();
-  std::vector<int> top(nb);
-  for (int b : s.order) top[b] = s.bones[b].parent < 0 ? b : top[s.bones[b].parent];  // parents first
-  std::vector<Component> out;
-  for (int b = 0; b < nb; ++b) {
-    if (top[b] != b) continue;
-    Component c;
-    std::vector<bool> in(nb, false);
-    for (int k = 0; k < nb; ++k) {
-      if (top[k] != b) continue;
-      in[k] = true;
-      for (std::size_t q = 0; q < s.bones[k].dofs.size(); ++q)
-        c.dofs.push_back(s.bones[k].dof_offset + static_cast<int>(q));
-    }
-    if (c.dofs.empty()) continue;
-    std::sort(c.dofs.begin(), c.dofs.end());
-    c.groups = row_groups(s, in);
-    for (RowGroup& g : c.groups)
-      for (int k : g.cols)
-        g.local.push_back(static_cast<int>(std::lower_bound(c.dofs.begin(), c.dofs.end(), k) - c.dofs.begin()));
-    out.push_back(std::move(c));
-  }
-  return out;
-}
 
 class Solver {
  public:
@@ -250,8 +142,10 @@ class Solver {
         continue;
       }
 
-      // Only a fresh step may end the solve on a tolerance: a small stale one is
-      // retried fresh instead.
+      // A stale step ends the solve only when both its actual and its predicted
+      // (current J and gradient) decrease are below the function tolerance: near
+      // the solution it is then as small as a fresh step would be, which saves
+      // the last factorisation. Otherwise a small stale step is retried fresh.
       const bool tiny_step = delta_.norm() <= o.parameter_tolerance * (x_norm + o.parameter_tolerance);
       if (tiny_step && !stale) return done(r, "Parameter tolerance reached.");
       double new_cost = cost;
@@ -262,6 +156,10 @@ class Solver {
       const double change = cost - new_cost;
       const bool small_change = std::isfinite(new_cost) && std::abs(change) <= o.function_tolerance * cost;
       if (small_change && !stale) return done(r, "Function tolerance reached.");
+      if (small_change && stale && model_change <= o.function_tolerance * cost) {
+        if (change > 0) X_.middleRows(1, N_ - 1) = candidate_.middleRows(1, N_ - 1);
+        return done(r, "Function tolerance reached.");
+      }
       const double rho = std::isfinite(new_cost) && !small_change ? change / model_change : -1.0;
       if (rho > kMinRelativeDecrease) {
         ++r.iterations;

@@ -2,7 +2,7 @@
 // geodesic-approx for many pairs at once (private to src/measures).
 //
 // The length Σₙ ‖F(θₙ₋₁) − F(θₙ)‖ of the straight line θₙ = θ₀ + n·δ,
-// δ = (θ_N − θ₀)/N, for eight pairs side by side, one per vector lane:
+// δ = (θ_N − θ₀)/N, for several pairs side by side, one per vector lane (8 with AVX-512):
 //   * sin/cos of θ₀ come from a per-pose table; those of δ from one vectorised
 //     sincos per pair and dof; every further point by the angle-addition
 //     recurrence (cₙ, sₙ) = (cₙ₋₁·c_δ − sₙ₋₁·s_δ, sₙ₋₁·c_δ + cₙ₋₁·s_δ),

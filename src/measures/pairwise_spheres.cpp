@@ -4,7 +4,7 @@
 // bone the angle is 2·atan2(‖u − v‖, ‖u + v‖): for vectors of equal length (u
 // and v are rotations of the same d_b) it equals atan2(‖u×v‖, u·v), it is as
 // accurate at 0 and π, and it needs no cross product. The atan2 is vectorised
-// over eight pairs (pairwise_simd.hpp). Bones of zero length, and bones whose
+// over the lanes, one pair each (pairwise_simd.hpp). Bones of zero length, and bones whose
 // direction is the same in every pose (angle exactly 0), are left out.
 #include <Eigen/Core>
 #include <algorithm>
@@ -49,7 +49,7 @@ struct Tables {
   int bcast_stride = 0;
 };
 
-// out = sqrt(Σ_k (w_k·atan2(‖u − v‖, ‖u + v‖))²) for 16 rows at L against one column.
+// out = sqrt(Σ_k (w_k·atan2(‖u − v‖, ‖u + v‖))²) for kV·W rows at L against one column.
 [[gnu::noinline]] void block(const Tables& t, const double* __restrict L, const double* __restrict B,
                              vd (&out)[kV]) {
   vd acc[kV];

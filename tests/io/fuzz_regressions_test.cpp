@@ -39,7 +39,7 @@ std::vector<fs::path> inputs(const std::string& kind, const std::string& target)
   return files;
 }
 
-// Runs `run` on every input of the target; expected errors are fine.
+// Runs `run` on every input of the target; InputError is the one expected error.
 template <class Run>
 int replay(const std::string& target, Run run) {
   int n = 0;
@@ -50,7 +50,6 @@ int replay(const std::string& target, Run run) {
       try {
         run(std::string_view(data));
       } catch (const posegeo::InputError&) {
-      } catch (const posegeo::UsageError&) {
       } catch (const std::exception& e) {
         ADD_FAILURE() << p << ": unexpected " << typeid(e).name() << ": " << e.what();
       }

@@ -4,11 +4,13 @@
 // scipy cross-check.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <random>
 #include <sstream>
 
 #include "../../src/measures/geodesic_curvature.hpp"
+#include "../../src/measures/geodesic_structure.hpp"
 #include "measures_test_skeletons.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/geodesic.hpp"
@@ -50,7 +52,7 @@ std::vector<GeodesicOptions> all_solvers() {
 }
 
 // Closed forms are checked on the curve's points, which the default function
-// tolerance (1e-9 on E) fixes only to ~1e-5: converge fully there.
+// tolerance (1e-8 on E) fixes only to ~1e-4: converge fully there.
 GeodesicOptions tight(GeodesicOptions o) {
   o.function_tolerance = 1e-15;
   o.parameter_tolerance = 1e-15;
@@ -279,6 +281,35 @@ TEST(GeodesicCurvature, MatchesFiniteDifferencesOfTheJacobian) {
   }
 }
 
+TEST(GeodesicStructure, SubtreesAndRowGroupsCoverJ) {
+  // Every dof is in one subtree; J's rows are split among the row groups, and a
+  // group's rows are zero outside its columns (checked on J at a real pose).
+  const auto& t = test::cmu_trial("16_15");
+  const Skeleton& s = t.skeleton;
+  const Eigen::MatrixXd J = jacobian(s, frame(t, 77));
+  const auto comps = detail::split_at_root(s);
+  EXPECT_EQ(comps.size(), 3u);  // two legs and the upper body
+  std::vector<int> dof_seen(s.dofs, 0), row_seen(J.rows(), 0);
+  for (const auto& c : comps) {
+    for (int k : c.dofs) ++dof_seen[k];
+    for (const auto& g : c.groups) {
+      for (int r : g.rows) ++row_seen[r];
+      for (int k = 0; k < s.dofs; ++k) {
+        if (std::find(g.cols.begin(), g.cols.end(), k) != g.cols.end()) continue;
+        for (int r : g.rows) EXPECT_EQ(J(r, k), 0.0) << r << " " << k;
+      }
+      for (std::size_t a = 0; a < g.cols.size(); ++a) EXPECT_EQ(c.dofs[g.local[a]], g.cols[a]);
+    }
+  }
+  for (int k = 0; k < s.dofs; ++k) EXPECT_EQ(dof_seen[k], 1) << k;
+  for (int r = 0; r < J.rows(); ++r) {
+    if (J.row(r).squaredNorm() > 0) {
+      EXPECT_EQ(row_seen[r], 1) << r;  // rows that move
+    }
+    EXPECT_LE(row_seen[r], 1) << r;
+  }
+}
+
 TEST(GeodesicRealData, NeverMoreEnergyThanTheLine) {
   const auto& t = test::cmu_trial("16_15");
   std::mt19937 rng(11);
@@ -317,8 +348,8 @@ TEST(GeodesicRealData, OursAgreesWithCeres) {
       // At the default tolerances: the same length and energy.
       const Geodesic g = geodesic(t.skeleton, frame(t, i), frame(t, j), o);
       EXPECT_TRUE(g.summary.converged) << g.summary.message;
-      EXPECT_NEAR(g.summary.length, ref.summary.length, 1e-7 * ref.summary.length);
-      EXPECT_NEAR(g.summary.energy, ref.summary.energy, 1e-8 * ref.summary.energy);
+      EXPECT_NEAR(g.summary.length, ref.summary.length, 1e-6 * ref.summary.length);
+      EXPECT_NEAR(g.summary.energy, ref.summary.energy, 1e-7 * ref.summary.energy);
       // Fully converged: the same curve in F (some dofs barely move F, so θ may differ more).
       const Geodesic gt = geodesic(t.skeleton, frame(t, i), frame(t, j), tight(o));
       EXPECT_NEAR(gt.summary.length, ref_tight.summary.length, 1e-9 * ref_tight.summary.length);
@@ -395,7 +426,9 @@ TEST(GeodesicLimits, ABoxThatBindsOnASphere) {
     if (o.solver == GeodesicSolver::Ceres) {
       ceres = g.summary.energy;
     } else {
-      if (ours != 0) EXPECT_NEAR(g.summary.energy, ours, 1e-12);  // our variants agree
+      if (ours != 0) {
+        EXPECT_NEAR(g.summary.energy, ours, 1e-12);  // our variants agree
+      }
       ours = g.summary.energy;
     }
   }
@@ -421,10 +454,10 @@ TEST(GeodesicLimits, RealPairsStayInTheBox) {
       EXPECT_TRUE(g.summary.converged) << g.summary.message;
       expect_inside_box(t.skeleton, g);
       EXPECT_LE(g.summary.energy, g.summary.line_energy);
-      EXPECT_GE(g.summary.energy, free.summary.energy * (1 - 1e-8));
+      EXPECT_GE(g.summary.energy, free.summary.energy * (1 - 1e-6));
       energy[solver == GeodesicSolver::Ceres] = g.summary.energy;
     }
-    EXPECT_LE(energy[0], energy[1] * (1 + 1e-8));  // ours never stops above Ceres
+    EXPECT_LE(energy[0], energy[1] * (1 + 1e-6));  // ours never stops above Ceres
     EXPECT_NEAR(energy[0], energy[1], 1e-4 * energy[1]);
   }
 }
@@ -502,7 +535,7 @@ TEST(GeodesicCrossCheck, Scipy) {
   a << 0.4, -0.9, 0.2, 0.7;
   b << -1.0, 0.8, 1.3, -0.6;
   const int N = 4;
-  GeodesicOptions o;
+  GeodesicOptions o = tight(GeodesicOptions{});
   o.segments = N;
   const Geodesic g = geodesic(s, a, b, o);
   ASSERT_TRUE(g.summary.converged) << g.summary.message;

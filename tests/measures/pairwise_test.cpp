@@ -309,7 +309,8 @@ TEST(Pairwise, EqualPosesGiveExactZeros) {
 }
 
 TEST(Pairwise, SameBitsForAnyThreadCount) {
-  const RowMatrixXd t = cmu_frames("16_15", 5, 61);
+  // 230 poses: several tiles (96 × 96) and many columns, so threads share the work.
+  const RowMatrixXd t = cmu_frames("16_15", 2, 230);
   for (Metric m : kFast) {
     PairwiseOptions o;
     o.metric = m;
