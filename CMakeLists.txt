@@ -28,7 +28,8 @@ find_package(spectra QUIET)
 # Flags shared by every posegeo target (not by the dependencies).
 add_library(posegeo_flags INTERFACE)
 # GCC 12 + -march=native floods false -Wmaybe-uninitialized from Eigen's AVX-512 code.
-target_compile_options(posegeo_flags INTERFACE -Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
+target_compile_options(posegeo_flags INTERFACE -Wall -Wextra -Wno-unused-parameter
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 if(POSEGEO_NATIVE)
   target_compile_options(posegeo_flags INTERFACE -march=native)
 endif()

@@ -1,4 +1,5 @@
 // Speed of the learn/stats layer at the sizes the experiments use.
+#include <cmath>
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -51,7 +52,7 @@ BENCHMARK(BM_ClassicalMds)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMil
 
 // Non-Euclidean (D^0.8): the large-n share falls back to the dense eigensolve.
 void BM_FirstComponentShareNonEuclidean(benchmark::State& state) {
-  const Eigen::MatrixXd D = distances(static_cast<int>(state.range(0))).array().pow(0.8).matrix();
+  const Eigen::MatrixXd D = distances(static_cast<int>(state.range(0))).unaryExpr([](double d) { return std::pow(d, 0.8); });
   for (auto _ : state) benchmark::DoNotOptimize(posegeo::first_component_share(D));
 }
 BENCHMARK(BM_FirstComponentShareNonEuclidean)->Arg(500)->Arg(1100)->Unit(benchmark::kMillisecond);

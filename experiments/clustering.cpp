@@ -59,7 +59,11 @@ nlohmann::json run_clustering(const Context& ctx, const FrameSet& set, const Mat
                         {"bandwidth_rule", "bandwidth_for_clusters(D, 2): searched until exactly 2 clusters"},
                         {"baseline", {{"rule", "all frames in one cluster"}, {"mean_accuracy", mean(baseline)},
                                       {"accuracies", baseline}}}};
-  for (const auto& [metric, M] : D) {
+  for (const auto& entry : D) {
+    // Named references, not a structured binding: OpenMP's outlined loop body must
+    // capture M, which clang 14 cannot do for a binding.
+    const auto& metric = entry.first;
+    const auto& M = entry.second;
     std::vector<std::optional<double>> acc(n), bandwidth(n), balanced(n), smaller(n);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(ctx.threads)
     for (int k = 0; k < n; ++k) {

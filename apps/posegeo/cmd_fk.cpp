@@ -64,12 +64,13 @@ void emit(const FkArgs& a, const std::vector<std::string>& names, const std::vec
     return;
   }
   std::string line = "index";
-  for (const auto& n : names) line += "," + n + "_x," + n + "_y," + n + "_z";
+  for (const auto& n : names)
+    for (const char* axis : {"_x", "_y", "_z"}) line.append(",").append(n).append(axis);
   std::cout << line << '\n';
   for (std::size_t f = 0; f < idx.size(); ++f) {
     line = std::to_string(idx[f]);
     for (int j = 0; j < pos[f].rows(); ++j)
-      for (int c = 0; c < 3; ++c) line += "," + num(pos[f](j, c));
+      for (int c = 0; c < 3; ++c) line.append(",").append(num(pos[f](j, c)));
     std::cout << line << '\n';
   }
 }

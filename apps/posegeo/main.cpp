@@ -4,6 +4,7 @@
 #include <exception>
 #include <iostream>
 #include <new>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "posegeo/error.hpp"
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
   } catch (const posegeo::InputError& e) {
     std::cerr << "posegeo: " << e.what() << '\n';
     return 3;
-  } catch (const posegeo::UsageError& e) {
+  } catch (const std::invalid_argument& e) {  // UsageError and the library's argument checks
     std::cerr << "posegeo: " << e.what() << '\n';
     return 2;
   } catch (const std::bad_alloc&) {

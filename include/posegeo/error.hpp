@@ -24,10 +24,12 @@ class InputError : public std::runtime_error {
   std::string message_;
 };
 
-// A bad argument or option (exit code 2).
-class UsageError : public std::runtime_error {
+// A bad argument or option (exit code 2). It is a std::invalid_argument, so the
+// argument checks of the numeric layers (which throw std::invalid_argument for
+// wrong sizes) reach the user the same way: exit 2 on the CLI, ValueError in Python.
+class UsageError : public std::invalid_argument {
  public:
-  using std::runtime_error::runtime_error;
+  using std::invalid_argument::invalid_argument;
 };
 
 }  // namespace posegeo

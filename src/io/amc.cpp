@@ -3,6 +3,7 @@
 #include <charconv>
 #include <climits>
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <cstring>
 #include <numbers>
@@ -293,7 +294,12 @@ std::string format_amc(const Motion& motion, const Skeleton& skeleton) {
     throw InputError(motion.source, 0, "motion has " + std::to_string(motion.dofs()) + " dofs, the skeleton " +
                                            std::to_string(skeleton.dofs));
   const bool has_root = motion.root.rows() == motion.frames() && motion.root.cols() == 6;
-  const bool deg = skeleton.degrees;
+  // Degrees as the skeleton says, unless an angle is too large to be one in
+  // degrees (|θ| > DBL_MAX·π/180, read from a :RADIANS file): then the whole file
+  // is written in :RADIANS, so that no value is lost (fuzz finding AMC-1).
+  constexpr double kMaxDegreesAngle = std::numeric_limits<double>::max() / kRadToDeg;
+  const auto too_large = [&](const auto& a) { return (a.array().abs() > kMaxDegreesAngle).any(); };
+  const bool deg = skeleton.degrees && !too_large(motion.theta) && !(has_root && too_large(motion.root.rightCols(3)));
   std::string out;
   out.reserve(static_cast<std::size_t>(motion.frames()) * (16 + 12 * (skeleton.dofs + 6)) + 128);
   out += "#!OML:ASF " + (skeleton.source.empty() ? std::string("skeleton.asf") : skeleton.source) + "\n";

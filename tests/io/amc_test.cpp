@@ -127,6 +127,22 @@ TEST(Amc, RoundTripOfArbitraryRadiansIsNearestAndStable) {
   EXPECT_EQ(once.root.leftCols(3), m.root.leftCols(3));  // lengths exact
 }
 
+TEST(Amc, AnglesTooLargeForDegreesAreWrittenInRadians) {
+  // Fuzz finding AMC-1: 1.7e308 rad is past DBL_MAX in degrees. The writer then
+  // switches the whole file to :RADIANS, and every value reads back exactly.
+  const Skeleton sk = read_asf(kData + "/mini.asf");
+  ASSERT_TRUE(sk.degrees);
+  Motion m;
+  m.theta = RowMatrixXd::Constant(2, sk.dofs, 0.25);
+  m.root = RowMatrixXd::Zero(2, 6);
+  m.theta(1, 0) = 1.74532925199432961e308;
+  const std::string text = format_amc(m, sk);
+  EXPECT_NE(text.find(":RADIANS"), std::string::npos);
+  EXPECT_EQ(parse_amc(text, sk, "back.amc").theta, m.theta);
+  m.theta(1, 0) = 3.0e306;  // still a finite number of degrees: degrees as usual
+  EXPECT_NE(format_amc(m, sk).find(":DEGREES"), std::string::npos);
+}
+
 TEST(Amc, CmuValuesMatchAnIndependentParse) {
   const std::string dir = find_data_dir();
   const std::string asf = dir + "/subjects/16/16.asf", amc = dir + "/subjects/16/16_35.amc.gz";

@@ -113,7 +113,9 @@ TEST(MannWhitney, MatchesScipy) {
     EXPECT_EQ(r.u, u);
     EXPECT_EQ(r.exact, exact);
     EXPECT_NEAR(r.p, p, 1e-12 * p + 1e-300);
-    if (r.u != cases[i].x.size() * cases[i].y.size() / 2.0) EXPECT_NEAR(std::abs(r.z), z, 1e-12 * std::abs(z));
+    if (r.u != cases[i].x.size() * cases[i].y.size() / 2.0) {
+      EXPECT_NEAR(std::abs(r.z), z, 1e-12 * std::abs(z));
+    }
     EXPECT_EQ(r.z > 0, r.u > cases[i].x.size() * cases[i].y.size() / 2.0 + 0.5);
   }
 }

@@ -84,10 +84,11 @@ void expect_thread_independent(const Skeleton& s, const RowMatrixXd& thetas, con
     }
     for (int i = 0; i < cross[0].rows(); ++i)
       for (int j = 0; j < cross[0].cols(); ++j)
-        if (metric != Metric::Geodesic || i == j)
+        if (metric != Metric::Geodesic || i == j) {
           EXPECT_NEAR(cross[0](i, j), distance(s, metric, a.row(i).transpose(), b.row(j).transpose(), mo),
                       (metric == Metric::Geodesic ? 1e-6 : 1e-9) * (1 + cross[0](i, j)))
               << i << "," << j;
+        }
   }
 }
 
