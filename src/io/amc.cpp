@@ -299,7 +299,9 @@ std::string format_amc(const Motion& motion, const Skeleton& skeleton) {
   // is written in :RADIANS, so that no value is lost (fuzz finding AMC-1).
   constexpr double kMaxDegreesAngle = std::numeric_limits<double>::max() / kRadToDeg;
   const auto too_large = [&](const auto& a) { return (a.array().abs() > kMaxDegreesAngle).any(); };
-  const bool deg = skeleton.degrees && !too_large(motion.theta) && !(has_root && too_large(motion.root.rightCols(3)));
+  // (No blocks of an empty matrix: Eigen offsets its null data pointer.)
+  const bool deg = skeleton.degrees && !(motion.frames() > 0 && too_large(motion.theta)) &&
+                   !(has_root && motion.frames() > 0 && too_large(motion.root.rightCols(3)));
   std::string out;
   out.reserve(static_cast<std::size_t>(motion.frames()) * (16 + 12 * (skeleton.dofs + 6)) + 128);
   out += "#!OML:ASF " + (skeleton.source.empty() ? std::string("skeleton.asf") : skeleton.source) + "\n";
