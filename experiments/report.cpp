@@ -307,7 +307,8 @@ std::string format_report(const json& R) {
           "of §3 are compared at a lower frame rate).\n\n";
   } else if (!skipped_section(md, ce)) {
     md << "The trials of §3 at " << num(ce, "fps", 0) << " Hz (" << ce.value("frames", 0)
-       << " frames): one exact discrete geodesic (N = 10) per pair of frames is too slow for every pair at 12 Hz, "
+       << " frames): one exact discrete geodesic (N = 10) per pair of frames, about 5 ms each between "
+          "frames of different trials, would take about 7 minutes for every pair at 12 Hz on 2 cores, "
           "so here all five measures are compared on the same, sparser frames.\n\n";
     classification_table(md, ce, false);
     if (ue.is_object() && !ue.contains("skipped")) clustering_table(md, ue, false);

@@ -137,10 +137,11 @@ nlohmann::json reproduce(const ReproduceOptions& options) {
     results["clustering_one_person"] = clu;
   }
   if (options.exact) {
-    // One exact solve takes milliseconds: all pairs of the 12 Hz frames would take
-    // hours, so all five measures are compared on the same trials at a lower rate.
+    // One exact solve between frames of different trials takes about 5 ms: all
+    // 170,000 pairs of the 12 Hz frames would take about 7 minutes on 2 cores, so
+    // all five measures are compared on the same trials at 6 Hz (about 2 minutes).
     auto [cls, clu] = walk_run(main_sel, "_exact", "[4b] the same trials with the exact geodesic (--exact)",
-                               options.quick ? 1 : 2, all_metrics());
+                               options.quick ? 1 : 6, all_metrics());
     results["classification_exact"] = cls;
     results["clustering_exact"] = clu;
   }

@@ -29,6 +29,10 @@ endif()
 set(POSEGEO_PY_OUT ${CMAKE_BINARY_DIR}/python/posegeo)
 
 file(GLOB POSEGEO_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# No LTO: the bindings are a thin shell over static libraries built without it,
+# and pybind11's default -flto only made a slow serial link (defining the
+# variable, even OFF, tells pybind11 to leave LTO to CMake).
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 pybind11_add_module(_posegeo MODULE ${POSEGEO_PY_SOURCES})
 target_include_directories(_posegeo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(_posegeo PRIVATE posegeo posegeo_flags)
