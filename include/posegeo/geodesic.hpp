@@ -33,7 +33,10 @@ GeodesicSolver parse_geodesic_solver(std::string_view name);
 struct GeodesicOptions {
   int segments = 10;          // N ≥ 1 (at most 10000)
   bool limits = false;        // interior points inside [min(lo,θ₀,θ_N), max(hi,θ₀,θ_N)] per dof
-  int max_iterations = 200;   // trust-region steps
+  // Trust-region steps, rejected and reused-factor ones included. Typical pairs take
+  // 5–20; 1 in 300 pairs of different persons' frames took 200–220 (so 200 cut it
+  // short), and an unconverged solve still returns its lower-energy curve.
+  int max_iterations = 500;
   // Converged when a step changes E by less than this fraction (Ceres' test).
   // 1e-8 puts the ratio within 5e-8 of the fully converged one on CMU pairs
   // (1e-12 takes twice the iterations for digits nobody reads).

@@ -196,7 +196,7 @@ def geodesic(
     segments: int = 10,
     limits: bool = False,
     line: bool = False,
-    max_iterations: int = 200,
+    max_iterations: int = 500,
     solver: str = "block-tridiagonal",
 ) -> tuple[FloatArray, dict[str, Union[float, int, bool, str]]]:
     """(curve (segments+1, dofs), report with length, line_length, ratio, energy, iterations,

@@ -192,13 +192,13 @@ Several measures at once: `metrics` is 'all' or a comma list of names; returns
 {name: distance}, like the ``distances`` object of ``posegeo distance --json``.)doc");
 
   m.def("geodesic", &geodesic_of, py::arg("skeleton"), py::arg("a"), py::arg("b"), py::arg("segments") = 10,
-        py::arg("limits") = false, py::arg("line") = false, py::arg("max_iterations") = 200,
+        py::arg("limits") = false, py::arg("line") = false, py::arg("max_iterations") = 500,
         py::arg("solver") = std::string(geodesic_solver_name(GeodesicOptions{}.solver)),
-        R"doc(geodesic(skeleton, a, b, segments=10, limits=False, line=False, max_iterations=200, solver='block-tridiagonal') -> (curve, report)
+        R"doc(geodesic(skeleton, a, b, segments=10, limits=False, line=False, max_iterations=500, solver='block-tridiagonal') -> (curve, report)
 
 The discrete geodesic θ₀…θ_N between poses `a` and `b` (N = `segments`): the
 curve with fixed ends minimising Σ‖F(θₙ₋₁) − F(θₙ)‖², started from the straight
-line (trust region, Ceres; computed without the GIL).
+line (trust region, see `solver`; computed without the GIL).
 
 Returns `curve`, an (N+1) × dofs array (row 0 is `a`, row N is `b`), and a dict
 with the keys of the CLI's ``geodesic`` object: length, line_length, ratio,

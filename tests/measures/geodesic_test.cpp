@@ -378,6 +378,31 @@ TEST(GeodesicRealData, RunningPairsOf16_35) {
   }
 }
 
+// A pair of different persons' frames (16_35 run, 02_01 walk, on subject 16's
+// bones) that needs about 215 steps: it converges within the default
+// max_iterations, to Ceres' energy, and stops with a status when cut short.
+TEST(GeodesicRealData, HardCrossPersonPairConvergesWithinTheDefaultBudget) {
+  const auto& t = test::cmu_trial("16_35");
+  const Skeleton s02 = read_asf(test::cmu("subjects/02/02.asf"));
+  const Motion walk = retarget(read_amc(test::cmu("subjects/02/02_01.amc.gz"), s02), s02, t.skeleton);
+  const Eigen::VectorXd a = frame(t, 0), b = walk.theta.row(1).transpose();
+  const Geodesic g = geodesic(t.skeleton, a, b);
+  EXPECT_TRUE(g.summary.converged) << g.summary.message;
+  EXPECT_GT(g.summary.iterations, 100);
+  EXPECT_LE(g.summary.iterations, GeodesicOptions{}.max_iterations);
+  const Geodesic ref = geodesic(t.skeleton, a, b, with_solver(GeodesicSolver::Ceres));
+  ASSERT_TRUE(ref.summary.converged) << ref.summary.message;
+  EXPECT_NEAR(g.summary.energy, ref.summary.energy, 1e-6 * ref.summary.energy);
+  EXPECT_NEAR(g.summary.length, ref.summary.length, 1e-6 * ref.summary.length);
+  GeodesicOptions few;
+  few.max_iterations = 50;
+  const Geodesic cut = geodesic(t.skeleton, a, b, few);
+  EXPECT_FALSE(cut.summary.converged);
+  EXPECT_EQ(cut.summary.status, "max_iterations");
+  EXPECT_EQ(cut.summary.iterations, 50);
+  EXPECT_LT(cut.summary.energy, cut.summary.line_energy);
+}
+
 TEST(GeodesicRealData, SameBitsEveryTime) {
   const auto& t = test::cmu_trial("16_15");
   for (const auto& o : all_solvers()) {
