@@ -79,7 +79,7 @@ inline void check_skeleton(const Skeleton& s) {
 }
 
 // fuzz_asf: the ASF reader on its own.
-inline Skeleton run_asf(std::string_view data) {
+inline Skeleton run_asf_body(std::string_view data) {
   Skeleton s = parse_asf(data, "fuzz.asf");
   check_skeleton(s);
   return s;
@@ -88,7 +88,7 @@ inline Skeleton run_asf(std::string_view data) {
 // fuzz_amc input: either AMC text read onto `fallback` (the CMU skeleton), or
 // "ASF\n<asf text>\nAMC\n<amc text>", which fuzzes the AMC reader against
 // skeletons of every shape (root orders, dof layouts) as well.
-inline void run_amc(std::string_view data, const Skeleton& fallback) {
+inline void run_amc_body(std::string_view data, const Skeleton& fallback) {
   static constexpr std::string_view kAsf = "ASF\n", kAmc = "\nAMC\n";
   Skeleton own;
   const Skeleton* sk = &fallback;
@@ -126,7 +126,7 @@ inline void run_amc(std::string_view data, const Skeleton& fallback) {
 }
 
 // fuzz_bvh: the BVH reader, the positions the CLI's fk/info compute, and the writer.
-inline void run_bvh(std::string_view data) {
+inline void run_bvh_body(std::string_view data) {
   BvhMotion b = parse_bvh(data, "fuzz.bvh");
   require(b.num_joints() > 0 && b.joints[0].parent == -1, "BVH without a root joint accepted");
   require(b.values.cols() == b.channels, "values columns != channels");
@@ -185,5 +185,37 @@ inline void run_pose_ref(std::string_view data) {
     require(std::to_string(r.index).size() <= data.size() - at - 1, "index longer than its digits");
   }
 }
+
+// A rejection's message (what the CLI prints and Python turns into str) must be
+// printable UTF-8 whatever bytes the input held: file bytes reach messages only
+// through scan::quote.
+inline bool readable(std::string_view m) {
+  for (std::size_t i = 0; i < m.size();) {
+    const unsigned char c = static_cast<unsigned char>(m[i]);
+    if (c < 0x20 || c == 0x7f) return false;
+    std::size_t n = c < 0x80 ? 1 : c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3 : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
+    if (n == 0 || i + n > m.size()) return false;
+    for (std::size_t k = 1; k < n; ++k)
+      if ((static_cast<unsigned char>(m[i + k]) & 0xc0) != 0x80) return false;
+    i += n;
+  }
+  return true;
+}
+
+template <class F>
+auto checked(F&& f) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    require(readable(e.message()), "rejection message is not printable UTF-8: " + e.message());
+    throw;
+  }
+}
+
+inline Skeleton run_asf(std::string_view data) { return checked([&] { return run_asf_body(data); }); }
+inline void run_amc(std::string_view data, const Skeleton& fallback) {
+  checked([&] { run_amc_body(data, fallback); });
+}
+inline void run_bvh(std::string_view data) { checked([&] { run_bvh_body(data); }); }
 
 }  // namespace posegeo::fuzz

@@ -1,6 +1,6 @@
 // posegeo's C++ exceptions as Python exceptions, with the CLI's messages:
 // InputError -> posegeo.FormatError (str "FILE:LINE: message", .file, .line,
-// .message), UsageError -> ValueError.
+// .message), UsageError (any std::invalid_argument) -> ValueError.
 #include <pybind11/eval.h>
 
 #include "bindings.hpp"
@@ -42,6 +42,15 @@ class FormatError(Exception):
         return (type(self), (self.message, self.file, self.line))
 )PY";
 
+// The message's bytes as str. The library keeps messages valid UTF-8, but a
+// file name need not be: undecodable bytes become \xNN escapes instead of
+// turning a FormatError into a UnicodeDecodeError.
+py::str text(const std::string& s) {
+  PyObject* o = PyUnicode_DecodeUTF8(s.data(), static_cast<Py_ssize_t>(s.size()), "backslashreplace");
+  if (!o) throw py::error_already_set();
+  return py::reinterpret_steal<py::str>(o);
+}
+
 }  // namespace
 
 void init_errors(py::module_& m) {
@@ -59,10 +68,10 @@ void init_errors(py::module_& m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
-      py::object exc = py::reinterpret_borrow<py::object>(format_error_type)(e.message(), e.file(), e.line());
+      py::object exc = py::reinterpret_borrow<py::object>(format_error_type)(text(e.message()), text(e.file()), e.line());
       PyErr_SetObject(format_error_type, exc.ptr());
-    } catch (const UsageError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const std::invalid_argument& e) {  // UsageError and the library's argument checks
+      PyErr_SetObject(PyExc_ValueError, text(e.what()).ptr());
     }
   });
 }

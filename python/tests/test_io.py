@@ -193,6 +193,19 @@ def test_npy_round_trip(tmp_path, rng):
     np.testing.assert_array_equal(posegeo.read_npy(tmp_path / "b.npy"), a)
 
 
+def test_npy_with_bytes_that_are_not_utf8_is_a_format_error(tmp_path):
+    # A corrupted header (here a non-UTF-8 byte inside 'descr') must give FormatError
+    # with a readable message, not a UnicodeDecodeError from the message's bytes.
+    np.save(tmp_path / "ok.npy", np.zeros((3, 4)))
+    raw = (tmp_path / "ok.npy").read_bytes().replace(b"'<f8'", b"'<f\x82'")
+    (tmp_path / "bad.npy").write_bytes(raw)
+    with pytest.raises(posegeo.FormatError) as e:
+        posegeo.read_npy(tmp_path / "bad.npy")
+    assert "only float64" in e.value.message
+    assert "'<f?'" in e.value.message
+    assert e.value.file.endswith("bad.npy")
+
+
 def test_data_dir_and_manifest(data_dir):
     assert (data_dir / "manifest.tsv").is_file()
     rows = posegeo.read_manifest(data_dir)

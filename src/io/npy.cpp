@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "posegeo/error.hpp"
+#include "text_scan.hpp"
 #include "posegeo/io/text_file.hpp"
 
 namespace posegeo {
@@ -84,7 +85,7 @@ Matrix read_npy(const std::string& path) {
   if (hlen > data.size() - hstart) return fail("truncated .npy header");
   const std::string_view dict(data.data() + hstart, hlen);
   const std::string_view descr = dict_value(dict, "descr");
-  if (descr != "'<f8'" && descr != "\"<f8\"") return fail("only float64 ('<f8') .npy files are read, not " + std::string(descr));
+  if (descr != "'<f8'" && descr != "\"<f8\"") return fail("only float64 ('<f8') .npy files are read, not " + scan::quote(descr));
   const std::string_view fortran = dict_value(dict, "fortran_order");
   if (fortran != "False" && fortran != "True") return fail("bad fortran_order in .npy header");
   std::string_view shape = dict_value(dict, "shape");

@@ -1,5 +1,7 @@
 #include "text_scan.hpp"
 
+#include "../core/utf8.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -100,16 +102,23 @@ Num parse_long(std::string_view tok, long& out) {
 
 std::string quote(std::string_view tok) {
   constexpr std::size_t kMax = 40;
+  // Keep messages printable and valid UTF-8 whatever bytes the token holds (the
+  // Python module turns them into str): control bytes and bytes that are not
+  // UTF-8 become '?', and a long token is cut at a character boundary.
   std::string s = "'";
-  if (tok.size() > kMax) {
-    s.append(tok.substr(0, kMax));
-    s += "...";
-  } else {
-    s.append(tok);
+  std::size_t i = 0;
+  while (i < tok.size() && i < kMax) {
+    const unsigned char c = static_cast<unsigned char>(tok[i]);
+    const std::size_t n = detail::utf8_length(tok, i);
+    if (n == 0 || c < 0x20 || c == 0x7f) {
+      s += '?';
+      ++i;
+    } else {
+      s.append(tok.substr(i, n));
+      i += n;
+    }
   }
-  // Keep messages printable whatever bytes the token holds.
-  for (char& c : s)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  if (i < tok.size()) s += "...";
   return s + "'";
 }
 

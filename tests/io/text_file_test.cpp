@@ -13,6 +13,7 @@
 
 #include "posegeo/error.hpp"
 #include "posegeo/io/text_file.hpp"
+#include "../../src/io/text_scan.hpp"
 
 namespace posegeo {
 namespace {
@@ -141,3 +142,27 @@ TEST(WriteFileAtomic, FailuresNameThePathAndKeepTheOldFile) {
 
 }  // namespace
 }  // namespace posegeo
+
+// Error messages quote input tokens; whatever their bytes, the quote is printable
+// UTF-8 (Python turns messages into str), and a long token is cut between characters.
+TEST(Quote, IsPrintableUtf8WhateverTheBytes) {
+  using posegeo::scan::quote;
+  EXPECT_EQ(quote("lfemur"), "'lfemur'");
+  EXPECT_EQ(quote("f\xc3\xa9mur"), "'f\xc3\xa9mur'");            // é: valid UTF-8, kept
+  EXPECT_EQ(quote("<f\x82"), "'<f?'");                             // stray continuation byte
+  EXPECT_EQ(quote("a\xe2\x82"), "'a?" "?'");  // (split: "??'" is a trigraph)                          // truncated sequence
+  EXPECT_EQ(quote("\xc0\xaf\xed\xa0\x80\xf5"), std::string("'") + std::string(6, '?') + "'");         // overlong, surrogate, > U+10FFFF
+  EXPECT_EQ(quote("tab\there\x01"), "'tab?here?'");                // control bytes
+  const std::string long_tok = std::string(39, 'x') + "\xc3\xa9" + "tail";
+  EXPECT_EQ(quote(long_tok), "'" + std::string(39, 'x') + "\xc3\xa9...'");  // cut after the whole é
+  EXPECT_EQ(quote(std::string(41, 'y')), "'" + std::string(40, 'y') + "...'");
+}
+
+// Every reader's messages go through InputError, which makes them printable UTF-8
+// (fuzzing found bone names, keywords and BVH tokens quoted raw); the file name is kept.
+TEST(Quote, InputErrorMessagesArePrintableUtf8) {
+  const posegeo::InputError e("d\xe9j\xe0.asf", 3, "unknown bone '\xff\xfe' in :hierarchy\tnear 'f\xc3\xa9mur'\x01");
+  EXPECT_EQ(e.message(), "unknown bone '?" "?' in :hierarchy\tnear 'f\xc3\xa9mur'?");
+  EXPECT_EQ(e.file(), "d\xe9j\xe0.asf");
+  EXPECT_EQ(std::string(e.what()), "d\xe9j\xe0.asf:3: " + e.message());
+}
