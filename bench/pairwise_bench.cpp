@@ -245,4 +245,33 @@ void BM_FmaPeak(benchmark::State& state) {
 }
 BENCHMARK(BM_FmaPeak)->UseRealTime();
 
+// The angle kernel's instruction mix at peak: per FMA one independent subtract (the
+// difference x − y). If the core has adders beside its FMA units, FMA/s stays at
+// BM_FmaPeak's; if the subtracts share the FMA units, it halves. This decides the
+// arithmetic bound of the direct-difference matrices (bench/README.md).
+void BM_FmaPlusSubPeak(benchmark::State& state) {
+  typedef double vd __attribute__((vector_size(64)));
+  vd acc[12], dif[12];
+  for (int i = 0; i < 12; ++i) acc[i] = vd{} + (1.0 + i * 1e-3), dif[i] = vd{} + (2.0 + i * 1e-3);
+  const vd b = vd{} + 0.999999, c = vd{} + 1e-7;
+  const long reps = 10000000;
+  const double cpu0 = process_cpu_seconds();
+  for (auto _ : state) {
+    for (long r = 0; r < reps; ++r) {
+      for (int i = 0; i < 12; ++i) {
+        acc[i] = acc[i] * b + c;
+        dif[i] = dif[i] - c;
+      }
+    }
+  }
+  double sum = 0;
+  for (int i = 0; i < 12; ++i) sum += acc[i][0] + dif[i][0];
+  benchmark::DoNotOptimize(sum);
+  // Counted as the FMAs' flops alone, to compare with BM_FmaPeak.
+  per_core(state, "GFLOP/core-s", state.iterations() * reps * 12.0 * 8 * 2 * 1e-9, cpu0);
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(state.iterations() * reps * 12.0 * 8 * 2 * 1e-9, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_FmaPlusSubPeak)->UseRealTime();
+
 }  // namespace
