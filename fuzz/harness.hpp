@@ -21,6 +21,7 @@
 #include "posegeo/motion.hpp"
 #include "posegeo/pose_ref.hpp"
 #include "posegeo/skeleton.hpp"
+#include "../src/core/utf8.hpp"
 
 namespace posegeo::fuzz {
 
@@ -189,18 +190,7 @@ inline void run_pose_ref(std::string_view data) {
 // A rejection's message (what the CLI prints and Python turns into str) must be
 // printable UTF-8 whatever bytes the input held: file bytes reach messages only
 // through scan::quote.
-inline bool readable(std::string_view m) {
-  for (std::size_t i = 0; i < m.size();) {
-    const unsigned char c = static_cast<unsigned char>(m[i]);
-    if (c < 0x20 || c == 0x7f) return false;
-    std::size_t n = c < 0x80 ? 1 : c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3 : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
-    if (n == 0 || i + n > m.size()) return false;
-    for (std::size_t k = 1; k < n; ++k)
-      if ((static_cast<unsigned char>(m[i + k]) & 0xc0) != 0x80) return false;
-    i += n;
-  }
-  return true;
-}
+inline bool readable(std::string_view m) { return detail::printable_utf8(m) == m; }
 
 template <class F>
 auto checked(F&& f) {
