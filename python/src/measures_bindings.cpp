@@ -192,7 +192,7 @@ Several measures at once: `metrics` is 'all' or a comma list of names; returns
 {name: distance}, like the ``distances`` object of ``posegeo distance --json``.)doc");
 
   m.def("geodesic", &geodesic_of, py::arg("skeleton"), py::arg("a"), py::arg("b"), py::arg("segments") = 10,
-        py::arg("limits") = false, py::arg("line") = false, py::arg("max_iterations") = 500,
+        py::arg("limits") = false, py::arg("line") = false, py::arg("max_iterations") = GeodesicOptions{}.max_iterations,
         py::arg("solver") = std::string(geodesic_solver_name(GeodesicOptions{}.solver)),
         R"doc(geodesic(skeleton, a, b, segments=10, limits=False, line=False, max_iterations=500, solver='block-tridiagonal') -> (curve, report)
 

@@ -55,12 +55,13 @@ std::string format(const std::string& file, long line, const std::string& messag
 }  // namespace
 
 // The message quotes bytes of the input (bone names, keywords): it is made
-// printable UTF-8 here, once for every reader (twice: only on the error path).
-// The file name is the user's own and stays as given.
+// printable UTF-8 here, once for every reader: the parameter is cleaned in place
+// while the base is built, then moved into message_. The file name is the user's
+// own and stays as given.
 InputError::InputError(std::string file, long line, std::string message)
-    : std::runtime_error(format(file, line, detail::printable_utf8(message))),
+    : std::runtime_error(format(file, line, message = detail::printable_utf8(message))),
       file_(std::move(file)),
       line_(line),
-      message_(detail::printable_utf8(message)) {}
+      message_(std::move(message)) {}
 
 }  // namespace posegeo

@@ -2,6 +2,7 @@
 
 #include "../core/utf8.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -102,24 +103,14 @@ Num parse_long(std::string_view tok, long& out) {
 
 std::string quote(std::string_view tok) {
   constexpr std::size_t kMax = 40;
-  // Keep messages printable and valid UTF-8 whatever bytes the token holds (the
-  // Python module turns them into str): control bytes and bytes that are not
-  // UTF-8 become '?', and a long token is cut at a character boundary.
-  std::string s = "'";
-  std::size_t i = 0;
-  while (i < tok.size() && i < kMax) {
-    const unsigned char c = static_cast<unsigned char>(tok[i]);
-    const std::size_t n = detail::utf8_length(tok, i);
-    if (n == 0 || c < 0x20 || c == 0x7f) {
-      s += '?';
-      ++i;
-    } else {
-      s.append(tok.substr(i, n));
-      i += n;
-    }
-  }
-  if (i < tok.size()) s += "...";
-  return s + "'";
+  // At most kMax bytes, cut at a character boundary (a byte that is not UTF-8
+  // counts as one); printable_utf8 makes the rest printable UTF-8, and a token's
+  // tab is shown as '?' like the other control bytes.
+  std::size_t cut = 0;
+  while (cut < tok.size() && cut < kMax) cut += std::max<std::size_t>(1, detail::utf8_length(tok, cut));
+  std::string s = detail::printable_utf8(tok.substr(0, cut));
+  std::replace(s.begin(), s.end(), '\t', '?');
+  return "'" + s + (cut < tok.size() ? "...'" : "'");
 }
 
 std::string number_message(Num status, std::string_view tok) {

@@ -97,8 +97,13 @@ double curve_energy(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& curv
   return e;
 }
 
-Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
-                  const Eigen::Ref<const Eigen::VectorXd>& b, const GeodesicOptions& options) {
+Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a_in,
+                  const Eigen::Ref<const Eigen::VectorXd>& b_in, const GeodesicOptions& options) {
+  // Own aligned copies: Eigen's vectorised reductions may group their sums by the
+  // inputs' alignment, so a Ref into some matrix row could give other last bits
+  // than the same pose stored elsewhere (seen in the SSE2 build). With copies a
+  // single call and a matrix entry agree bit for bit, wherever the poses live.
+  const Eigen::VectorXd a = a_in, b = b_in;
   std::string why;
   if (!options.IsValid(&why)) throw UsageError("geodesic: " + why);
   detail::check_pose(s, a, "pose a");

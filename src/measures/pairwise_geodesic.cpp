@@ -38,10 +38,8 @@ void geodesic_distances(const Skeleton& s, const Rows& a, const Rows* b, int seg
         const double* x = a.data() + r * a.outerStride();
         const double* y = bset.data() + c * bset.outerStride();
         const bool flip = lex_less(y, x, static_cast<int>(a.cols()));
-        // Own aligned copies: Eigen's reductions inside the solver may group sums
-        // by the inputs' alignment, and a row's address depends on the matrix.
-        const Eigen::VectorXd pa = flip ? bset.row(c).transpose() : a.row(r).transpose();
-        const Eigen::VectorXd pb = flip ? a.row(r).transpose() : bset.row(c).transpose();
+        // (geodesic() copies its poses, so where the rows live does not matter.)
+        const Eigen::Map<const Eigen::VectorXd> pa(flip ? y : x, a.cols()), pb(flip ? x : y, a.cols());
         const double d = geodesic(s, pa, pb, options).summary.length;
         run.out(r, c) = d;
         if (sh.symmetric) run.out(c, r) = d;
