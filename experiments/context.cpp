@@ -10,6 +10,7 @@
 #include "posegeo/error.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
+#include "posegeo/threads.hpp"
 
 namespace posegeo::experiments {
 
@@ -126,9 +127,6 @@ std::vector<std::string> trial_ids(const DataSet& data, const std::vector<int>& 
   return ids;
 }
 
-int resolve_threads(int threads) {
-  if (threads < 0) throw UsageError("--threads must be 0 (all cores) or positive");
-  return threads == 0 ? std::max(1, omp_get_num_procs()) : threads;
-}
+int resolve_threads(int threads) { return thread_count(threads); }
 
 }  // namespace posegeo::experiments

@@ -1,6 +1,7 @@
 #include "frame_set.hpp"
 
 #include "posegeo/pairwise.hpp"
+#include "posegeo/pose_set.hpp"
 
 namespace posegeo::experiments {
 
@@ -17,39 +18,41 @@ std::vector<int> FrameSet::frame_classes() const {
 }
 
 FrameSet build_frame_set(Context& ctx, const std::vector<int>& rows, const std::vector<int>& classes,
-                         const std::function<int(int row)>& step) {
+                         const FrameSelection& frames) {
   DataSet& data = *ctx.data;
   data.load(rows, ctx.threads);
   FrameSet set;
   set.rows = rows;
   set.trial_class = classes;
-  set.begin.push_back(0);
-  std::vector<RowMatrixXd> parts;
-  for (std::size_t t = 0; t < rows.size(); ++t) {
-    const Motion& m = data.motion(rows[t]);
-    const std::vector<int> idx = select_frames(m.frames(), 0, m.frames(), step(rows[t]));
-    parts.push_back(frames_on(m, data.skeleton_of(rows[t]), *ctx.reference, idx));
-    for (int i : idx) {
-      set.frame_index.push_back(i);
-      set.frame_trial.push_back(static_cast<int>(t));
-    }
-    set.begin.push_back(set.begin.back() + static_cast<int>(idx.size()));
+  // The library's one rule for "these trials, this reference, these frames".
+  std::vector<MotionOnModel> motions;
+  for (int r : rows) motions.push_back({data.entry(r).file, &data.motion(r), &data.skeleton_of(r), data.entry(r).label});
+  const std::shared_ptr<const Skeleton> reference(std::shared_ptr<const Skeleton>(), ctx.reference);  // not owned
+  PoseSet poses = make_pose_set(reference, motions, frames);
+  set.begin.assign(1, 0);
+  for (const PoseRow& row : poses.rows) {
+    set.frame_index.push_back(row.frame);
+    set.frame_trial.push_back(row.motion);
+    while (static_cast<int>(set.begin.size()) <= row.motion + 1) set.begin.push_back(set.begin.back());
+    ++set.begin[row.motion + 1];
   }
-  set.theta.resize(set.begin.back(), ctx.reference->dofs);
-  for (std::size_t t = 0; t < parts.size(); ++t)
-    set.theta.middleRows(set.begin[t], parts[t].rows()) = parts[t];
+  while (set.begin.size() < rows.size() + 1) set.begin.push_back(set.begin.back());
+  set.theta = std::move(poses.theta);
   return set;
 }
 
 FrameSet frame_set_at_fps(Context& ctx, const std::vector<int>& rows, const std::vector<int>& classes,
                           double fps) {
-  return build_frame_set(ctx, rows, classes,
-                         [&](int row) { return fps_step(ctx.data->entry(row).fps, fps); });
+  FrameSelection sel;
+  sel.fps = fps;
+  return build_frame_set(ctx, rows, classes, sel);
 }
 
 FrameSet frame_set_with_stride(Context& ctx, const std::vector<int>& rows,
                                const std::vector<int>& classes, int stride) {
-  return build_frame_set(ctx, rows, classes, [stride](int) { return stride; });
+  FrameSelection sel;
+  sel.stride = stride;
+  return build_frame_set(ctx, rows, classes, sel);
 }
 
 Matrices distance_matrices(const Context& ctx, const FrameSet& set, const std::vector<Metric>& metrics) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "context.hpp"
+#include "posegeo/frame_selection.hpp"
 
 namespace posegeo::experiments {
 
@@ -25,9 +26,10 @@ struct FrameSet {
   std::vector<int> frame_classes() const;  // per frame: the class of its trial
 };
 
-// Every `step(row)`-th frame from index 0 of each trial (loads what is missing).
+// The selected frames of each trial on the reference skeleton (loads what is
+// missing), by the library's pose-set rule (pose_set.hpp).
 FrameSet build_frame_set(Context& ctx, const std::vector<int>& rows, const std::vector<int>& classes,
-                         const std::function<int(int row)>& step);
+                         const FrameSelection& frames);
 
 // The same, with the step of conventions.md's --fps (fps_step of the trial's fps).
 FrameSet frame_set_at_fps(Context& ctx, const std::vector<int>& rows, const std::vector<int>& classes,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "posegeo/frame_selection.hpp"
 #include "experiments.hpp"
 #include "posegeo/learn/mds.hpp"
 #include "posegeo/learn/silhouette.hpp"
@@ -105,7 +106,9 @@ nlohmann::json run_mds_first_component(Context& ctx) {
   for (int t = 0; t < n; ++t) {
     const Motion& m = data.motion(rows[t]);
     const int stride = (m.frames() + max_frames - 1) / max_frames;
-    const std::vector<int> idx = select_frames(m.frames(), 0, m.frames(), stride);
+    FrameSelection every;
+    every.stride = stride;
+    const std::vector<int> idx = every.apply(m.frames(), m.fps, data.entry(rows[t]).file);
     RowMatrixXd theta(static_cast<Eigen::Index>(idx.size()), m.dofs());
     for (std::size_t i = 0; i < idx.size(); ++i) theta.row(i) = m.theta.row(idx[i]);
     used_frames[t] = static_cast<int>(idx.size());

@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "posegeo/frame_selection.hpp"
 #include "experiments.hpp"
 #include "mean_pose.hpp"
 #include "posegeo/kinematics.hpp"
@@ -162,7 +163,10 @@ nlohmann::json run_mean_pose(Context& ctx) {
   const double window_s = 4.0;
   const int end = std::min(m.frames(), static_cast<int>(std::lround(window_s * m.fps)));
   const double fps = ctx.options.quick ? 6.0 : 12.0;
-  const std::vector<int> idx = select_frames(m.frames(), 0, end, fps_step(m.fps, fps));
+  FrameSelection first_seconds;
+  first_seconds.end = end;
+  first_seconds.fps = fps;
+  const std::vector<int> idx = first_seconds.apply(m.frames(), m.fps, data.entry(row).file);
   if (idx.size() < 2) return skipped(data.entry(row).trial + " has fewer than 2 frames in its first 4 s");
   RowMatrixXd thetas(static_cast<Eigen::Index>(idx.size()), m.dofs());
   for (std::size_t i = 0; i < idx.size(); ++i) thetas.row(i) = m.theta.row(idx[i]);

@@ -176,9 +176,10 @@ inline void run_bvh_body(std::string_view data) {
 // fuzz_pose_ref: FILE@INDEX.
 inline void run_pose_ref(std::string_view data) {
   const PoseRef r = parse_pose_ref(data);
-  require(r.index >= 0, "negative frame index accepted");
   require(!r.file.empty(), "empty file name accepted");
   const std::size_t at = data.rfind('@');
+  // Negative indices count from the end; only a '-' before the digits makes one.
+  require(r.index >= 0 || (at != std::string_view::npos && data[at + 1] == '-'), "negative index without '-'");
   if (at == std::string_view::npos) {
     require(r.file == data && r.index == 0, "bare FILE not taken whole");
   } else {

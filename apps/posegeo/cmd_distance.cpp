@@ -14,32 +14,34 @@ namespace posegeo::cli {
 namespace {
 
 struct DistanceArgs {
-  std::string asf, a, b, metrics = "all";
+  LoadArgs load;
+  std::string a, b, metrics = "all";
   int segments = 10;
-  double source_fps = 120;
   bool limits = false, json = false;
 };
 
 void run_distance(const DistanceArgs& args) {
   std::vector<Metric> metrics = parse_metric_list(args.metrics);
   if (args.segments < 1) throw UsageError("--segments must be at least 1");
-  MotionSet set(args.asf, args.source_fps);
-  const Skeleton& s = set.skeleton(parse_pose_ref(args.a).file);
-  Eigen::VectorXd a = set.pose(args.a), b = set.pose(args.b);
+  MotionLoader loader = make_loader(args.load);
+  const Skeleton& s = loader.model(parse_pose_ref(args.a).file);
+  const Eigen::VectorXd a = loader.pose(args.a), b = loader.pose(args.b);
+  MeasureOptions mo;
+  mo.segments = args.segments;
+  mo.limits = args.limits;
+  // The pair in the direction every measure takes it (a matrix entry's bits).
+  const bool forward = evaluated_from_first(a, b);
 
   Json distances = Json::object();
   std::optional<GeodesicSummary> summary;
   for (Metric m : metrics) {
     double d;
     if (m == Metric::Geodesic) {
-      GeodesicOptions o;
-      o.segments = args.segments;
-      o.limits = args.limits;
-      Geodesic g = geodesic(s, a, b, o);
+      Geodesic g = forward ? geodesic(s, a, b, geodesic_options(mo)) : geodesic(s, b, a, geodesic_options(mo));
       summary = g.summary;
       d = g.summary.length;
     } else {
-      d = distance(s, m, a, b, {args.segments, args.limits});
+      d = distance(s, m, a, b, mo);
     }
     distances[std::string(metric_name(m))] = d;
   }
@@ -62,13 +64,12 @@ void run_distance(const DistanceArgs& args) {
 void add_distance(CLI::App& app) {
   auto a = std::make_shared<DistanceArgs>();
   auto* cmd = app.add_subcommand("distance", "Distances between two poses FILE@INDEX");
-  cmd->add_option("--asf", a->asf, "Reference ASF skeleton (default: the .asf beside POSE_A's motion)");
-  cmd->add_option("pose_a", a->a, "First pose, FILE@INDEX (0-based)")->required();
+  add_load_options(cmd, a->load, "Reference model, .asf or .bvh (default: POSE_A's own)");
+  cmd->add_option("pose_a", a->a, "First pose, FILE@INDEX (0-based; negative from the end)")->required();
   cmd->add_option("pose_b", a->b, "Second pose, FILE@INDEX")->required();
   cmd->add_option("--metric", a->metrics,
                   "Comma list of angle,position,spheres,geodesic-approx,geodesic or all (default)");
   add_segments_option(cmd, a->segments);
-  cmd->add_option("--source-fps", a->source_fps, "Frame rate of AMC files (default 120)");
   cmd->add_flag("--limits", a->limits, "Keep the geodesic inside the ASF joint limits");
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->callback([a] { run_distance(*a); });

@@ -14,9 +14,9 @@ namespace posegeo::cli {
 namespace {
 
 struct GeodesicArgs {
-  std::string asf, a, b, out;
+  LoadArgs load;
+  std::string a, b, out;
   int segments = 10;
-  double source_fps = 120;
   bool limits = false, line = false, json = false;
 };
 
@@ -29,9 +29,12 @@ void run_geodesic(const GeodesicArgs& args) {
   if (!bvh && !ends_with(args.out, ".amc") && !ends_with(args.out, ".amc.gz"))
     throw UsageError("--out " + args.out + ": expected a .amc, .amc.gz or .bvh path");
   check_output_path(args.out);
-  MotionSet set(args.asf, args.source_fps);
-  const Skeleton& s = set.skeleton(parse_pose_ref(args.a).file);
-  Eigen::VectorXd a = set.pose(args.a), b = set.pose(args.b);
+  MotionLoader loader = make_loader(args.load);
+  const Skeleton& s = loader.model(parse_pose_ref(args.a).file);
+  if (!bvh && s.format == ModelFormat::Bvh)
+    throw UsageError("--out " + args.out + ": an AMC needs an ASF model; " + s.source +
+                     " is a BVH model (write .bvh)");
+  const Eigen::VectorXd a = loader.pose(args.a), b = loader.pose(args.b);
 
   GeodesicOptions o;
   o.segments = args.segments;
@@ -41,12 +44,12 @@ void run_geodesic(const GeodesicArgs& args) {
   // A playable motion: the curve's poses with the root at the origin, unrotated.
   Motion m;
   m.source = args.out;
-  m.fps = set.motion(parse_pose_ref(args.a).file).fps;
+  m.fps = loader.frame(args.a).first->fps;
   m.theta = args.line ? straight_line(a, b, args.segments) : g.curve;
   m.root = RowMatrixXd::Zero(m.theta.rows(), 6);
   for (int i = 0; i < m.theta.rows(); ++i) m.frame_numbers.push_back(i + 1);
   if (bvh)
-    write_bvh(args.out, to_bvh(m, s));
+    write_bvh(args.out, make_bvh(m, s));
   else
     write_amc(args.out, m, s);
 
@@ -69,12 +72,11 @@ void run_geodesic(const GeodesicArgs& args) {
 void add_geodesic(CLI::App& app) {
   auto a = std::make_shared<GeodesicArgs>();
   auto* cmd = app.add_subcommand("geodesic", "The geodesic between two poses, written as a motion");
-  cmd->add_option("--asf", a->asf, "Reference ASF skeleton (default: the .asf beside POSE_A's motion)");
+  add_load_options(cmd, a->load, "Reference model, .asf or .bvh (default: POSE_A's own)");
   cmd->add_option("pose_a", a->a, "First pose, FILE@INDEX (0-based)")->required();
   cmd->add_option("pose_b", a->b, "Second pose, FILE@INDEX")->required();
   add_segments_option(cmd, a->segments);
   cmd->add_option("--out", a->out, "Output motion: .amc, .amc.gz or .bvh")->required();
-  cmd->add_option("--source-fps", a->source_fps, "Frame rate of AMC files (default 120)");
   cmd->add_flag("--limits", a->limits, "Keep the geodesic inside the ASF joint limits");
   cmd->add_flag("--line", a->line, "Write the straight line in angle space instead");
   cmd->add_flag("--json", a->json, "Print one JSON object");

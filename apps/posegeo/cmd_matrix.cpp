@@ -1,5 +1,4 @@
 // posegeo matrix: the distance matrix over the selected frames of many motions.
-#include <charconv>
 #include <chrono>
 #include <iostream>
 
@@ -9,6 +8,7 @@
 #include "posegeo/io/npy.hpp"
 #include "posegeo/io/text_file.hpp"
 #include "posegeo/pairwise.hpp"
+#include "posegeo/pose_set.hpp"
 #include "progress.hpp"
 
 namespace posegeo::cli {
@@ -16,101 +16,76 @@ namespace posegeo::cli {
 namespace {
 
 struct MatrixArgs {
-  std::string asf, metric, frames, out, labels;
+  LoadArgs load;
+  FrameArgs frames;
+  std::string metric, out, labels;
   std::vector<std::string> motions;
-  int segments = 10, stride = 0, threads = 0;
-  double fps = 0, source_fps = 120;
+  int segments = 10, threads = 0;
   bool limits = false, json = false;
 };
 
-// "A:B", "A:" or ":B" -> [A, B); B defaults to the end.
-std::pair<long, long> parse_range(const std::string& text) {
-  auto colon = text.find(':');
-  auto bad = [&] { return UsageError("--frames: '" + text + "' is not a range A:B of 0-based indices"); };
-  if (colon == std::string::npos) throw bad();
-  auto number = [&](std::string_view s, long fallback) {
-    if (s.empty()) return fallback;
-    long v = -1;
-    auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || end != s.data() + s.size() || v < 0) throw bad();
-    return v;
-  };
-  std::string_view all(text);
-  long a = number(all.substr(0, colon), 0);
-  long b = number(all.substr(colon + 1), std::numeric_limits<long>::max());
-  if (b < a) throw bad();
-  return {a, b};
+// The output of one metric: OUT itself for a single metric, else OUT with the
+// metric's name before ".npy" (D.npy -> D.angle.npy).
+std::string out_path(const std::string& out, Metric m, bool several) {
+  if (!several) return out;
+  return out.substr(0, out.size() - 4) + "." + std::string(metric_name(m)) + ".npy";
 }
 
 void run_matrix(const MatrixArgs& args) {
-  Metric metric = parse_metric(args.metric);
-  if (args.fps > 0 && args.stride > 0) throw UsageError("give --fps or --stride, not both");
+  const std::vector<Metric> metrics = parse_metric_list(args.metric);
+  const bool several = metrics.size() > 1;
   if (args.out.size() < 4 || args.out.compare(args.out.size() - 4, 4, ".npy") != 0)
     throw UsageError("--out " + args.out + ": expected a .npy path");
-  check_output_path(args.out);
+  for (Metric m : metrics) check_output_path(out_path(args.out, m, several));
   if (!args.labels.empty()) check_output_path(args.labels);
-  long begin = 0, end = std::numeric_limits<long>::max();
-  if (!args.frames.empty()) std::tie(begin, end) = parse_range(args.frames);
+  const FrameSelection selection = frame_selection(args.frames);
+  const int threads = resolve_threads(args.threads);
 
-  MotionSet set(args.asf, args.source_fps);
-  const Skeleton& s = set.skeleton(args.motions.front());
-  struct Row {
-    std::size_t motion;
-    int index;
-  };
-  std::vector<Row> rows;
-  for (std::size_t k = 0; k < args.motions.size(); ++k) {
-    const Motion& m = set.motion(args.motions[k]);
-    if (begin >= m.frames())
-      throw UsageError("--frames " + args.frames + ": start is past the end of " + args.motions[k] + " (" +
-                       std::to_string(m.frames()) + " frames)");
-    int step = args.stride > 0 ? args.stride : args.fps > 0 ? fps_step(m.fps, args.fps) : 1;
-    for (int i : select_frames(m.frames(), static_cast<int>(begin),
-                               static_cast<int>(std::min<long>(end, m.frames())), step))
-      rows.push_back({k, i});
-  }
-  RowMatrixXd thetas(rows.size(), s.dofs);
-  for (std::size_t r = 0; r < rows.size(); ++r)
-    thetas.row(r) = set.motion(args.motions[rows[r].motion]).theta.row(rows[r].index);
-
-  const std::size_t n = rows.size();
+  MotionLoader loader = make_loader(args.load);
+  const PoseSet set = load_pose_set(loader, args.motions, selection, threads);
+  const Skeleton& s = *set.model;
+  const std::size_t n = set.rows.size();
+  if (n == 0) throw UsageError("no frames selected (the motions hold no frames in the selection)");
   const std::size_t pairs = n * (n - 1) / 2;
-  Progress progress("matrix " + std::string(metric_name(metric)), pairs);
-  PairwiseOptions o;
-  o.metric = metric;
-  o.segments = args.segments;
-  o.limits = args.limits;
-  o.threads = resolve_threads(args.threads);
-  o.progress = [&](std::size_t done, std::size_t) { progress.update(done); };
-  auto t0 = std::chrono::steady_clock::now();
-  Eigen::MatrixXd D = pairwise_distances(s, thetas, o);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  progress.finish();
 
-  // D is symmetric, so its column-major storage is also its C-order layout.
-  write_npy(args.out, Eigen::Map<const RowMatrixXd>(D.data(), D.rows(), D.cols()));
-  if (!args.labels.empty()) {
-    std::string tsv = "row\tfile\tindex\n";
-    for (std::size_t r = 0; r < n; ++r)
-      tsv += std::to_string(r) + "\t" + args.motions[rows[r].motion] + "\t" + std::to_string(rows[r].index) + "\n";
-    write_file_atomic(args.labels, tsv);
+  Json outs = Json::object();
+  double seconds = 0;
+  for (Metric metric : metrics) {
+    Progress progress("matrix " + std::string(metric_name(metric)), pairs);
+    PairwiseOptions o;
+    o.metric = metric;
+    o.segments = args.segments;
+    o.limits = args.limits;
+    o.threads = threads;
+    o.progress = [&](std::size_t done, std::size_t) { progress.update(done); };
+    auto t0 = std::chrono::steady_clock::now();
+    Eigen::MatrixXd D = pairwise_distances(s, set.theta, o);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    progress.finish();
+    // D is symmetric, so its column-major storage is also its C-order layout.
+    const std::string path = out_path(args.out, metric, several);
+    write_npy(path, Eigen::Map<const RowMatrixXd>(D.data(), D.rows(), D.cols()));
+    outs[std::string(metric_name(metric))] = path;
   }
+  if (!args.labels.empty()) write_file_atomic(args.labels, set.labels_tsv());
+
   Json out = {{"n", n},
-              {"metric", metric_name(metric)},
+              {"metric", several ? args.metric : std::string(metric_name(metrics.front()))},
               {"segments", args.segments},
               {"pairs", pairs},
               {"seconds", seconds},
-              {"pairs_per_second", seconds > 0 ? static_cast<double>(pairs) / seconds : 0.0},
-              {"threads", o.threads},
-              {"out", args.out}};
+              {"pairs_per_second", seconds > 0 ? static_cast<double>(pairs * metrics.size()) / seconds : 0.0},
+              {"threads", threads},
+              {"out", several ? Json(outs) : Json(args.out)}};
   if (!args.labels.empty()) out["labels"] = args.labels;
   if (args.json) {
     print_json(out);
     return;
   }
-  std::cout << "wrote " << n << "x" << n << " " << metric_name(metric) << " matrix to " << args.out << " ("
-            << pairs << " pairs in " << seconds << " s, " << out["pairs_per_second"].get<double>()
-            << " pairs/s, " << o.threads << " threads)\n";
+  for (auto& [name, path] : outs.items())
+    std::cout << "wrote " << n << "x" << n << " " << name << " matrix to " << path.get<std::string>() << '\n';
+  std::cout << "(" << pairs << " pairs per matrix in " << seconds << " s, " << out["pairs_per_second"].get<double>()
+            << " pairs/s, " << threads << " threads)\n";
 }
 
 }  // namespace
@@ -118,17 +93,15 @@ void run_matrix(const MatrixArgs& args) {
 void add_matrix(CLI::App& app) {
   auto a = std::make_shared<MatrixArgs>();
   auto* cmd = app.add_subcommand("matrix", "Distance matrix over the frames of motions (.npy)");
-  cmd->add_option("--asf", a->asf, "Reference ASF skeleton (default: the .asf beside the first motion)");
-  cmd->add_option("motions", a->motions, "Motion files (.amc, .amc.gz)")->required();
-  cmd->add_option("--metric", a->metric, "angle, position, spheres, geodesic-approx or geodesic")->required();
+  add_load_options(cmd, a->load);
+  cmd->add_option("motions", a->motions, "Motion files (.amc, .amc.gz, .bvh)")->required();
+  cmd->add_option("--metric", a->metric,
+                  "angle, position, spheres, geodesic-approx, geodesic, a comma list of them, or all")
+      ->required();
   add_segments_option(cmd, a->segments);
-  cmd->add_option("--frames", a->frames, "Keep 0-based indices A <= i < B of each motion (A:B)");
-  auto* fps = cmd->add_option("--fps", a->fps, "Down-sample to this rate (every source_fps/F-th frame)")
-                  ->check(CLI::PositiveNumber);
-  cmd->add_option("--stride", a->stride, "Keep every K-th frame")->check(CLI::PositiveNumber)->excludes(fps);
-  cmd->add_option("--source-fps", a->source_fps, "Frame rate of AMC files (default 120)");
-  cmd->add_option("--out", a->out, "Output matrix, float64 .npy")->required();
-  cmd->add_option("--labels", a->labels, "Also write row,file,index of every row (.tsv)");
+  add_frame_options(cmd, a->frames);
+  cmd->add_option("--out", a->out, "Output matrix, float64 .npy (several metrics: OUT.<metric>.npy)")->required();
+  cmd->add_option("--labels", a->labels, "Also write row, file, index, time, trial of every row (.tsv)");
   cmd->add_flag("--limits", a->limits, "Geodesic inside the ASF joint limits");
   add_threads_option(cmd, a->threads);
   cmd->add_flag("--json", a->json, "Print one JSON object");

@@ -1,6 +1,6 @@
 #pragma once
-// What the subcommands share: loading skeletons and motions by the reference-
-// skeleton rule, FILE@INDEX poses, thread counts and JSON output.
+// What the subcommands share: the options of the library's one loading path
+// (MotionLoader, FrameSelection), thread counts and JSON output.
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <map>
@@ -9,46 +9,42 @@
 #include <optional>
 #include <string>
 
+#include "posegeo/frame_selection.hpp"
 #include "posegeo/motion.hpp"
+#include "posegeo/motion_loader.hpp"
 #include "posegeo/skeleton.hpp"
+#include "posegeo/threads.hpp"
 
 namespace posegeo::cli {
 
 using Json = nlohmann::ordered_json;
 
-bool is_bvh(const std::string& path);
-
-// The ASF that sits beside an AMC motion (CMU naming: subjects/16/16_35.amc.gz ->
-// subjects/16/16.asf, or the only .asf in its folder); nullopt when there is none.
-std::optional<std::string> own_asf(const std::string& motion_path);
-
-// Loads motions onto ONE reference skeleton (conventions.md, cross-subject work): an
-// AMC whose own ASF sits beside it is read with that ASF, then mapped by bone name
-// onto the reference; a mismatch is an input error.
-class MotionSet {
- public:
-  // asf: the --asf option (may be empty: then the first motion's own ASF is the reference).
-  MotionSet(std::string asf, double source_fps);
-  // The reference skeleton; `first_motion` finds it when --asf was not given.
-  const Skeleton& skeleton(const std::string& first_motion = {});
-  const Motion& motion(const std::string& path);
-  // The pose of a FILE@INDEX reference, θ in radians; bad index -> UsageError.
-  Eigen::VectorXd pose(const std::string& ref);
-
- private:
-  std::string asf_;
-  double fps_;
-  std::unique_ptr<Skeleton> reference_;
-  std::map<std::string, Skeleton> own_;
-  std::map<std::string, Motion> motions_;
+// --asf and --source-fps: the reference model and the AMC frame rate.
+struct LoadArgs {
+  std::string asf;
+  std::optional<double> source_fps;
 };
+void add_load_options(CLI::App* cmd, LoadArgs& args, const std::string& asf_help =
+                      "Reference model, .asf or .bvh (default: the first motion's own)");
+MotionLoader make_loader(const LoadArgs& args);
 
-// --threads T (default: all cores).
+// --frames, --fps, --stride (conventions.md), checked once.
+struct FrameArgs {
+  std::string frames;
+  std::optional<double> fps;
+  std::optional<long> stride;
+};
+void add_frame_options(CLI::App* cmd, FrameArgs& args, bool rates = true);
+FrameSelection frame_selection(const FrameArgs& args);
+
+// --threads T (default: $OMP_NUM_THREADS, else all cores: thread_count()).
 void add_threads_option(CLI::App* cmd, int& threads);
-int resolve_threads(int threads);
+inline int resolve_threads(int threads) { return thread_count(threads); }
 
 // Prints one JSON object on stdout (NaN/inf as null).
 void print_json(const Json& j);
+// The same text, with its line end.
+std::string json_text(const Json& j);
 
 }  // namespace posegeo::cli
 

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "posegeo/geodesic.hpp"
 #include "posegeo/skeleton.hpp"
 
 namespace posegeo {
@@ -39,9 +40,20 @@ double geodesic_approx_distance(const Skeleton& s, PoseRef_ a, PoseRef_ b, PoseR
 struct MeasureOptions {
   int segments = 10;    // geodesic-approx and geodesic
   bool limits = false;  // geodesic: stay inside the joint-limit box
+  // The solver settings of Metric::Geodesic; its segments and limits are the two above.
+  GeodesicOptions geodesic;
 };
 
-// Any measure by name; Metric::Geodesic solves the geodesic (geodesic.hpp) and returns its length.
+// The direction in which posegeo evaluates a pair: from the lexicographically
+// smaller θ to the larger. distance() and every matrix (pairwise.hpp) apply it,
+// so d(a, b) = d(b, a) exactly and a single distance() call gives the matrix
+// entry of the exact geodesic bit for bit. True when a pair is taken from `a`.
+bool evaluated_from_first(PoseRef_ a, PoseRef_ b);
+
+// Any measure by name, the pair taken in the direction of evaluated_from_first;
+// Metric::Geodesic solves the geodesic (geodesic.hpp) and returns its length.
 double distance(const Skeleton& s, Metric m, PoseRef_ a, PoseRef_ b, const MeasureOptions& options = {});
+// The GeodesicOptions of a measure call (segments and limits put in).
+GeodesicOptions geodesic_options(const MeasureOptions& options);
 
 }  // namespace posegeo

@@ -27,9 +27,4 @@ struct Motion {
 // (the cross-subject rule of conventions.md). Throws InputError on a mismatch.
 Motion retarget(const Motion& motion, const Skeleton& from, const Skeleton& to);
 
-// Frame selection of conventions.md: indices [begin, end) of the motion, then every
-// step-th. fps_step(source_fps, fps) is the step for --fps.
-std::vector<int> select_frames(int frames, int begin, int end, int step);
-int fps_step(double source_fps, double fps);
-
 }  // namespace posegeo

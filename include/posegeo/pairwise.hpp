@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <functional>
 
+#include "posegeo/geodesic.hpp"
 #include "posegeo/measures.hpp"
 #include "posegeo/motion.hpp"
 #include "posegeo/skeleton.hpp"
@@ -15,7 +16,9 @@ struct PairwiseOptions {
   Metric metric = Metric::GeodesicApprox;
   int segments = 10;
   bool limits = false;  // geodesic only
-  int threads = 0;      // 0 = all cores (omp_get_max_threads())
+  // The solver settings of Metric::Geodesic; its segments and limits are the two above.
+  GeodesicOptions geodesic;
+  int threads = 0;      // thread_count(threads) (threads.hpp): 0 = $OMP_NUM_THREADS, else all cores
   // Called now and then from one thread with (pairs done, pairs in all): from the
   // calling thread, first (0, all), then at most every 0.1 s between blocks of
   // work, last (all, all). An exception it throws stops the computation and

@@ -7,7 +7,7 @@ namespace posegeo {
 
 struct PoseRef {
   std::string file;
-  long index = 0;  // 0-based frame index as stored
+  long index = 0;  // 0-based frame index as stored; negative: from the end (-1 = last)
 };
 
 // Parses "FILE@INDEX" or "FILE" (index 0). The last '@' separates the index, so

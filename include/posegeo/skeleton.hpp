@@ -1,15 +1,38 @@
 #pragma once
-// The kinematic skeleton: a const model shared between threads (Pinocchio's
-// Model). Built by the ASF reader (io/asf.hpp), then finalize()d, which checks it
-// and fills the derived tables that kinematics uses.
+// The kinematic model: a tree of joints with fixed placements and 0-3 rotational
+// dofs each, shared const between threads (Pinocchio's Model). Every format
+// builds it: the ASF reader (io/asf.hpp) and the BVH reader (io/bvh.hpp,
+// bvh_skeleton). finalize() checks it, fills the summaries below and builds the
+// private evaluation plan that the kinematics kernels run on.
+//
+// World rotation and position of the joint at the end of bone b (conventions.md):
+//   R_b = R_parent · C_b · M_b(θ) · C_b⁻¹,
+//   p_b = p_parent + R_parent·C_parent·offset_b + l_b · R_b · d_b,
+// with M_b the product of the bone's dof rotations (DofProduct) and C_parent = I
+// at the root. ASF bones have offset 0 (the bone hangs from its parent's end);
+// BVH joints have l_b = 0 and offset = OFFSET (the joint sits at its offset in
+// its parent's frame), so both formats are the same model.
 #include <Eigen/Core>
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace posegeo {
 
 enum class Axis : unsigned char { X = 0, Y = 1, Z = 2 };
+
+// How a joint's dof rotations compose, listed order R_1 … R_n:
+//   FirstAppliedFirst: M = R_n ⋯ R_1 (ASF `dof` lines: the first-listed turns a vector first);
+//   AsListed:          M = R_1 ⋯ R_n (BVH CHANNELS: the matrices multiply in listed order).
+enum class DofProduct : unsigned char { FirstAppliedFirst, AsListed };
+
+// Where a model came from, so writers can give it back in its own shape.
+enum class ModelFormat : unsigned char { Asf, Bvh };
+
+namespace detail {
+struct KinematicPlan;
+}
 
 // A rotation about a coordinate axis, as one letter of an Euler order.
 Eigen::Matrix3d axis_rotation(Axis axis, double radians);
@@ -23,23 +46,24 @@ struct Bone {
   int id = 0;                        // the ASF id (informational)
   int parent = -1;                   // index of the parent bone; -1 = the root
   Eigen::Vector3d direction{0, 0, 0};  // rest direction, global frame, as written (not renormalised)
-  double length = 0;                 // ASF length unit
+  double length = 0;                 // ASF length unit; BVH: |offset| (the segment length of `spheres`)
+  // Fixed placement in the parent's own axes (R_parent·C_parent), applied before
+  // this bone's rotation: BVH OFFSET (plus constant position channels); ASF: 0.
+  Eigen::Vector3d offset{0, 0, 0};
   Eigen::Vector3d axis_angles{0, 0, 0};  // the `axis` line, radians, in axis_order's letters
   std::vector<Axis> axis_order{Axis::X, Axis::Y, Axis::Z};
-  std::vector<Axis> dofs;            // rotational dofs in `dof` line order
+  std::vector<Axis> dofs;            // rotational dofs in θ order (`dof` line, CHANNELS)
+  DofProduct product = DofProduct::FirstAppliedFirst;
   std::vector<std::array<double, 2>> limits;  // per dof, radians (lo, hi); ±inf when absent
-  long source_line = 0;              // where the bone's `begin` was (for messages)
+  long source_line = 0;              // where the bone's `begin` (BVH: JOINT) was (for messages)
+  // BVH models: the joint's CHANNELS as in the file (0-5 = X/Y/Z position, X/Y/Z
+  // rotation) and its OFFSET as written, so a written BVH keeps the rig.
+  std::vector<int> bvh_channels;
+  Eigen::Vector3d bvh_offset{0, 0, 0};
 
   // Derived by finalize():
-  Eigen::Matrix3d C = Eigen::Matrix3d::Identity();  // rotation of the axis line
+  Eigen::Matrix3d C = Eigen::Matrix3d::Identity();  // rotation of the axis line (BVH: I)
   int dof_offset = 0;                // index of this bone's first dof in θ
-  // For kinematics: with Q_b = R_b·C_b (the bone's own axes in world),
-  // Q_b = Q_parent·K·M_b and p_b = p_parent + length·Q_b·local_direction.
-  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  // C_parent⁻¹·C_b (C_parent = I at the root)
-  bool K_identity = true;            // C_b == C_parent exactly (K is I, the product is skipped)
-  bool fixed_parent = true;          // no dof between the root and this bone: pose-only R_parent ≡ I
-  bool leaf = true;                  // no bone has this one as its parent
-  Eigen::Vector3d local_direction{0, 0, 0};  // C_b⁻¹·d_b
 };
 
 struct Root {
@@ -48,25 +72,27 @@ struct Root {
   std::vector<Axis> axis_order{Axis::X, Axis::Y, Axis::Z};
   Eigen::Vector3d position{0, 0, 0};
   Eigen::Vector3d orientation{0, 0, 0};  // radians
+  DofProduct product = DofProduct::FirstAppliedFirst;  // of the rotation channels in `order`
+  Eigen::Vector3d offset{0, 0, 0};  // added to the translation channels (BVH root OFFSET)
+  std::vector<int> bvh_channels;    // BVH models: the root's CHANNELS as in the file
   Eigen::Matrix3d C = Eigen::Matrix3d::Identity();  // derived by finalize()
 };
 
 struct Skeleton {
   std::string name;
   std::string source;        // file it was read from
+  ModelFormat format = ModelFormat::Asf;
   double length_unit = 1.0;  // `:units length` (CMU: 0.45)
   double mass = 1.0;
   bool degrees = true;       // `:units angle deg`
   Root root;
   std::vector<Bone> bones;   // `:bonedata` order; joint b+1 is the end of bone b
 
-  // Derived by finalize():
+  // Summaries of the model, derived by finalize() (like Pinocchio's nv, idx_v):
   int dofs = 0;              // size of θ
-  std::vector<int> order;    // bones, parents before children (evaluation order)
+  std::vector<int> order;    // bones, depth-first, parents before children
   std::vector<int> dof_bone; // per dof: the bone it belongs to
   std::vector<Axis> dof_axis;  // per dof: its local axis
-  std::vector<int> subtree_end;  // per entry i of order: one past the last descendant of order[i]
-  std::vector<int> breadth_order;  // bones level by level (parents first): independent chains interleave
 
   int joints() const { return static_cast<int>(bones.size()) + 1; }
   int num_bones() const { return static_cast<int>(bones.size()); }
@@ -79,12 +105,25 @@ struct Skeleton {
   std::vector<std::string> dof_names() const;
 
   // Checks the model (parents exist, no cycle, unique names, finite numbers) and
-  // fills the derived fields. Throws InputError naming `source`.
+  // fills the derived fields and the evaluation plan. Throws InputError naming
+  // `source`. Call it again after changing the model.
   void finalize();
+  bool finalized() const { return plan_ != nullptr; }
+
+ private:
+  // The kernels' tables (src/core/kinematic_plan.hpp), built once by finalize()
+  // and shared by copies; never part of the model's data.
+  std::shared_ptr<const detail::KinematicPlan> plan_;
+  friend const detail::KinematicPlan& detail_plan(const Skeleton& s);
 };
+
+// The evaluation plan of a finalized skeleton (for posegeo's kernels; throws
+// std::logic_error when the skeleton was not finalized).
+const detail::KinematicPlan& detail_plan(const Skeleton& s);
 
 // True when both skeletons have the same bones (by name, same parents by name)
 // with the same dof layout: the condition for reading one's angles onto the other.
+// *why then lists every missing, extra or different joint.
 bool same_topology(const Skeleton& a, const Skeleton& b, std::string* why = nullptr);
 
 }  // namespace posegeo

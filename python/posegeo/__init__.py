@@ -19,6 +19,10 @@ Quick start::
     walk = posegeo.load_amc(f"{data}/subjects/16/16_35.amc.gz", skel)
     D = posegeo.pairwise(skel, walk.theta[::10])   # 12 Hz, geodesic-approx
     mds = posegeo.classical_mds(D, dims=2)
+
+    # Any format, one reference model, the CLI's frame rules:
+    rows = posegeo.load([f"{data}/subjects/16/16_35.amc.gz", f"{data}/subjects/02/02_01.amc.gz"], fps=12)
+    D = posegeo.pairwise(rows.skeleton, rows.theta)
 """
 
 from ._posegeo import (
@@ -28,6 +32,7 @@ from ._posegeo import (
     MannWhitneyResult,
     MdsResult,
     Motion,
+    PoseSet,
     Skeleton,
     __version__,
     bandwidth_for_clusters,
@@ -41,9 +46,12 @@ from ._posegeo import (
     find_data_dir,
     first_component_share,
     geodesic,
+    load,
     load_amc,
     load_asf,
     load_bvh,
+    load_model,
+    load_motion,
     mann_whitney_u,
     medoid_shift,
     metrics,
@@ -70,6 +78,7 @@ __all__ = [
     "MannWhitneyResult",
     "MdsResult",
     "Motion",
+    "PoseSet",
     "Skeleton",
     "__version__",
     "bandwidth_for_clusters",
@@ -83,9 +92,12 @@ __all__ = [
     "find_data_dir",
     "first_component_share",
     "geodesic",
+    "load",
     "load_amc",
     "load_asf",
     "load_bvh",
+    "load_model",
+    "load_motion",
     "mann_whitney_u",
     "medoid_shift",
     "metrics",

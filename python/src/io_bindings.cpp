@@ -316,7 +316,7 @@ Reads a BVH file (its skeleton and motion). Raises FormatError on bad input.)doc
       "to_bvh",
       [](const Skeleton& s, const Motion& motion) {
         check_motion_fits(motion, s);
-        return std::make_shared<BvhMotion>(to_bvh(motion, s));
+        return std::make_shared<BvhMotion>(make_bvh(motion, s));
       },
       py::arg("skeleton"), py::arg("motion"),
       R"doc(to_bvh(skeleton, motion) -> BvhMotion
@@ -331,7 +331,7 @@ the ASF joint positions of F(θ).)doc");
         check_motion_fits(motion, s);
         std::string p = path.string();
         py::gil_scoped_release release;
-        write_bvh(p, to_bvh(motion, s));
+        write_bvh(p, make_bvh(motion, s));
       },
       py::arg("path"), py::arg("skeleton"), py::arg("motion"),
       R"doc(write_bvh(path, skeleton, motion) / write_bvh(path, bvh)
@@ -345,7 +345,7 @@ array frames × dofs such as a geodesic curve) converted on `skeleton` (see
         auto motion = make_motion(theta, std::nullopt, 120.0, path.string(), s.dofs);
         std::string p = path.string();
         py::gil_scoped_release release;
-        write_bvh(p, to_bvh(*motion, s));
+        write_bvh(p, make_bvh(*motion, s));
       },
       py::arg("path"), py::arg("skeleton"), py::arg("theta"));
   m.def(

@@ -24,18 +24,4 @@ Motion retarget(const Motion& motion, const Skeleton& from, const Skeleton& to) 
   return out;
 }
 
-std::vector<int> select_frames(int frames, int begin, int end, int step) {
-  std::vector<int> idx;
-  if (step < 1) step = 1;
-  if (end > frames) end = frames;
-  for (int i = begin; i < end; i += step) idx.push_back(i);
-  return idx;
-}
-
-int fps_step(double source_fps, double fps) {
-  if (!(fps > 0) || !std::isfinite(fps)) throw UsageError("--fps must be a positive number");
-  int step = static_cast<int>(std::lround(source_fps / fps));
-  return step < 1 ? 1 : step;
-}
-
 }  // namespace posegeo

@@ -1,11 +1,14 @@
 #include "posegeo/skeleton.hpp"
 
+#include <algorithm>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
 
+#include "kinematic_plan.hpp"
 #include "posegeo/error.hpp"
+#include <stdexcept>
 
 namespace posegeo {
 
@@ -67,7 +70,7 @@ void Skeleton::finalize() {
     const Bone& b = bones[i];
     if (b.name.empty() || b.name == "root") fail(b.source_line, "bad bone name '" + b.name + "'");
     if (!by_name.emplace(b.name, i).second) fail(b.source_line, "duplicate bone '" + b.name + "'");
-    if (!b.direction.allFinite() || !std::isfinite(b.length) || !b.axis_angles.allFinite())
+    if (!b.direction.allFinite() || !std::isfinite(b.length) || !b.axis_angles.allFinite() || !b.offset.allFinite())
       fail(b.source_line, "bone '" + b.name + "' has a non-finite number");
     if (b.length < 0) fail(b.source_line, "bone '" + b.name + "' has a negative length");
     if (b.parent < -1 || b.parent >= n || b.parent == i)
@@ -110,49 +113,86 @@ void Skeleton::finalize() {
     }
     dofs += static_cast<int>(b.dofs.size());
   }
-  // Kinematics tables (order visits parents first, so theirs are already set).
+  // The evaluation plan (order visits parents first, so theirs are already set).
   // order is depth-first, so a bone's subtree is the run of order that starts at it.
+  auto plan = std::make_shared<detail::KinematicPlan>();
+  plan->bones.resize(n);
   std::vector<int> subtree_size(n, 1);
   for (int i = n - 1; i >= 0; --i)
     if (bones[order[i]].parent >= 0) subtree_size[bones[order[i]].parent] += subtree_size[order[i]];
-  subtree_end.resize(n);
-  for (int i = 0; i < n; ++i) subtree_end[i] = i + subtree_size[order[i]];
-  breadth_order.assign(children[0].begin(), children[0].end());
-  for (std::size_t head = 0; head < breadth_order.size(); ++head)
-    for (int c : children[breadth_order[head] + 1]) breadth_order.push_back(c);
+  plan->subtree_end.resize(n);
+  for (int i = 0; i < n; ++i) plan->subtree_end[i] = i + subtree_size[order[i]];
+  plan->breadth_order.assign(children[0].begin(), children[0].end());
+  for (std::size_t head = 0; head < plan->breadth_order.size(); ++head)
+    for (int c : children[plan->breadth_order[head] + 1]) plan->breadth_order.push_back(c);
   for (int b : order) {
-    Bone& bone = bones[b];
-    bone.leaf = children[b + 1].empty();
+    const Bone& bone = bones[b];
+    detail::JointPlan& jp = plan->bones[b];
+    jp.leaf = children[b + 1].empty();
     const Bone* p = bone.parent < 0 ? nullptr : &bones[bone.parent];
     const Eigen::Matrix3d Cp = p ? p->C : Eigen::Matrix3d::Identity();
-    bone.K_identity = bone.C == Cp;
-    bone.K = bone.K_identity ? Eigen::Matrix3d::Identity() : Eigen::Matrix3d(Cp.transpose() * bone.C);
-    bone.fixed_parent = !p || (p->fixed_parent && p->dofs.empty());
-    bone.local_direction = bone.C.transpose() * bone.direction;
+    jp.K_identity = bone.C == Cp;
+    jp.K = jp.K_identity ? Eigen::Matrix3d::Identity() : Eigen::Matrix3d(Cp.transpose() * bone.C);
+    jp.fixed_parent = !p || (plan->bones[bone.parent].fixed_parent && p->dofs.empty());
+    jp.direction = bone.C.transpose() * bone.direction;
+    jp.end = bone.length * jp.direction;
+    jp.has_offset = !bone.offset.isZero(0.0);
+    jp.offset = bone.offset;
+    jp.fixed_offset = Cp * bone.offset;
+    const double t = bone.offset.norm();
+    if (t > 0) jp.offset_direction = bone.offset / t;
+    const int nd = static_cast<int>(bone.dofs.size());
+    jp.steps.resize(nd);
+    for (int i = 0; i < nd; ++i) jp.steps[i] = bone.product == DofProduct::FirstAppliedFirst ? nd - 1 - i : i;
   }
-  if (!root.position.allFinite() || !root.orientation.allFinite())
+  if (!root.position.allFinite() || !root.orientation.allFinite() || !root.offset.allFinite())
     fail(0, "root has a non-finite number");
   root.C = euler_rotation(root.axis_order, root.orientation.data());
+  plan_ = std::move(plan);
+}
+
+const detail::KinematicPlan& detail_plan(const Skeleton& s) {
+  if (!s.plan_) throw std::logic_error("skeleton '" + s.source + "' is not finalized");
+  return *s.plan_;
 }
 
 bool same_topology(const Skeleton& a, const Skeleton& b, std::string* why) {
-  auto say = [&](const std::string& s) {
-    if (why) *why = s;
-    return false;
+  // Every difference, so that a user sees the whole mismatch at once.
+  std::vector<std::string> missing, extra, differ;
+  auto parent_name = [](const Skeleton& s, const Bone& x) {
+    return x.parent < 0 ? std::string("root") : s.bones[x.parent].name;
   };
-  if (a.num_bones() != b.num_bones())
-    return say(std::to_string(a.num_bones()) + " bones vs. " + std::to_string(b.num_bones()));
-  for (int i = 0; i < a.num_bones(); ++i) {
-    const Bone& x = a.bones[i];
-    int j = b.find_bone(x.name);
-    if (j < 0) return say("bone '" + x.name + "' is missing");
+  for (const Bone& x : a.bones) {
+    const int j = b.find_bone(x.name);
+    if (j < 0) {
+      missing.push_back(x.name);
+      continue;
+    }
     const Bone& y = b.bones[j];
-    std::string px = x.parent < 0 ? "root" : a.bones[x.parent].name;
-    std::string py = y.parent < 0 ? "root" : b.bones[y.parent].name;
-    if (px != py) return say("bone '" + x.name + "' has parent '" + px + "' vs. '" + py + "'");
-    if (x.dofs != y.dofs) return say("bone '" + x.name + "' has different dofs");
+    if (parent_name(a, x) != parent_name(b, y))
+      differ.push_back(x.name + " (parent " + parent_name(a, x) + " vs. " + parent_name(b, y) + ")");
+    else if (x.dofs != y.dofs || x.product != y.product)
+      differ.push_back(x.name + " (" + std::to_string(x.dofs.size()) + " vs. " + std::to_string(y.dofs.size()) +
+                       " dofs or another axis order)");
   }
-  return true;
+  for (const Bone& y : b.bones)
+    if (a.find_bone(y.name) < 0) extra.push_back(y.name);
+  if (missing.empty() && extra.empty() && differ.empty()) return true;
+  if (why) {
+    auto list = [](const std::vector<std::string>& v) {
+      std::string out;
+      const std::size_t shown = std::min<std::size_t>(v.size(), 12);
+      for (std::size_t i = 0; i < shown; ++i) out += (i ? ", " : "") + v[i];
+      if (v.size() > shown) out += ", … (" + std::to_string(v.size()) + " in all)";
+      return out;
+    };
+    std::string w;
+    if (!missing.empty()) w += "joints missing from the second: " + list(missing);
+    if (!extra.empty()) w += std::string(w.empty() ? "" : "; ") + "joints only in the second: " + list(extra);
+    if (!differ.empty()) w += std::string(w.empty() ? "" : "; ") + "joints that differ: " + list(differ);
+    *why = w;
+  }
+  return false;
 }
 
 }  // namespace posegeo

@@ -124,6 +124,7 @@ void BvhParser::open_joint(const std::string& name, bool end_site) {
   j.parent = open_.empty() ? -1 : open_.back();
   j.end_site = end_site;
   j.channel_offset = bvh_.channels;
+  j.line = ts_.tok_line();
   open_.push_back(static_cast<int>(bvh_.joints.size()));
   open_line_.push_back(ts_.tok_line());
   bvh_.joints.push_back(std::move(j));
@@ -200,6 +201,8 @@ void BvhParser::hierarchy() {
       if (open_.empty()) fail("unexpected '}' (no joint is open)");
       const int j = open_.back();
       if (!has_offset_[j]) fail("'" + bvh_.joints[j].name + "' has no OFFSET");
+      if (j > 0 && !bvh_.joints[j].end_site && !has_channels_[j])
+        fail_at(open_line_.back(), "joint '" + bvh_.joints[j].name + "' has no CHANNELS line (write CHANNELS 0 for none)");
       open_.pop_back();
       open_line_.pop_back();
     } else if (tok == "{") {

@@ -5,16 +5,13 @@
 // these are the operations of fk_single.hpp in the same order, with the same
 // fused multiply-adds (madd), so a batch gives single-pose results bit-for-bit.
 //
-// With Q_b = R_b·C_b (the bone's own axes in world; conventions.md's
-// R_b = R_parent·C_b·M_b·C_b⁻¹), the recursion needs no C_b⁻¹ at run time:
-//   Q_b = Q_parent·K_b·M_b,   K_b = C_parent⁻¹·C_b (constant, Skeleton::finalize),
-//   p_b = p_parent + Q_b·(l_b·C_b⁻¹·d_b),
-// and M_b = R_n·…·R_1 (first-listed dof applied first) is applied as elementary
-// rotations, each touching two columns. Special cases that save the 3×3 product:
-// a parent whose R is the identity in every pose-only pose (Q_b starts as C_b),
+// The recursion and its tables are those of the evaluation plan
+// (src/core/kinematic_plan.hpp). Special cases that save the 3×3 product: a
+// parent whose R is the identity in every pose-only pose (Q_b starts as C_b),
 // K_b = I, and leaves, whose end point only needs M_b applied to one vector.
 #include <cstddef>
 
+#include "../core/kinematic_plan.hpp"
 #include "posegeo/skeleton.hpp"
 #include "sincos.hpp"
 
@@ -121,48 +118,66 @@ inline std::size_t batch_positions_size(const Skeleton& s) { return 3 * static_c
 template <int W>
 void fk_batch_pass(const Skeleton& s, const double* __restrict sn, const double* __restrict cs,
                    double* __restrict frames, double* __restrict pos) {
+  const KinematicPlan& plan = detail::plan(s);
   for (int l = 0; l < 3 * W; ++l) pos[l] = 0;
   for (int b : s.order) {
     const Bone& B = s.bones[b];
+    const JointPlan& L = plan.bones[b];
     const int nd = static_cast<int>(B.dofs.size());
     const double* P0 = pos + 3 * W * (B.parent + 1);
     double* P = pos + 3 * W * (b + 1);
     const double* Qp = B.parent < 0 ? nullptr : frames + 9 * W * B.parent;
     const double* sb = sn + B.dof_offset * W;
     const double* cb = cs + B.dof_offset * W;
-    const Eigen::Vector3d offset = B.length * B.local_direction;
+    const Eigen::Vector3d& offset = L.end;
+    alignas(64) double pivot[3 * W];
+    if (L.has_offset) {  // s = p_parent + Q_parent·t
+      if (L.fixed_parent) {
+        for (int r = 0; r < 3; ++r)
+          for (int l = 0; l < W; ++l) pivot[r * W + l] = P0[r * W + l] + L.fixed_offset[r];
+      } else {
+        add_mul_const<W>(P0, Qp, L.offset, pivot);
+      }
+      P0 = pivot;
+    }
 
-    if (!B.leaf) {
-      // Q = Q_parent·K·R_n·…·R_1, right-multiplied from the last dof to the first.
+    if (!L.leaf) {
+      // Q = Q_parent·K·M, M's rotations right-multiplied in the plan's step order.
       double* Q = frames + 9 * W * b;
-      if (B.fixed_parent) {
+      if (L.fixed_parent) {
         for (int e = 0; e < 9; ++e)
           for (int l = 0; l < W; ++l) Q[e * W + l] = B.C.data()[e];
-      } else if (B.K_identity) {
+      } else if (L.K_identity) {
         for (int e = 0; e < 9 * W; ++e) Q[e] = Qp[e];
       } else {
-        mul_const<W>(Qp, B.K, Q);
+        mul_const<W>(Qp, L.K, Q);
       }
-      for (int k = nd - 1; k >= 0; --k) rotate_columns<W>(Q, B.dofs[k], sb + k * W, cb + k * W);
+      for (int i = 0; i < nd; ++i) {
+        const int k = L.steps[i];
+        rotate_columns<W>(Q, B.dofs[k], sb + k * W, cb + k * W);
+      }
       add_mul_const<W>(P0, Q, offset, P);
       continue;
     }
-    // Leaf: p = p_parent + Q_parent·K·(R_n·…·R_1·offset).
+    // Leaf: p = s + Q_parent·K·(M·e), M's rotations applied to the vector last step first.
     alignas(64) double v[3 * W];
     for (int r = 0; r < 3; ++r)
       for (int l = 0; l < W; ++l) v[r * W + l] = offset[r];
-    for (int k = 0; k < nd; ++k) rotate_vector<W>(v, B.dofs[k], sb + k * W, cb + k * W);
-    if (B.fixed_parent) {
+    for (int i = nd - 1; i >= 0; --i) {
+      const int k = L.steps[i];
+      rotate_vector<W>(v, B.dofs[k], sb + k * W, cb + k * W);
+    }
+    if (L.fixed_parent) {
       for (int r = 0; r < 3; ++r)
         for (int l = 0; l < W; ++l)
           P[r * W + l] = madd(B.C(r, 2), v[2 * W + l], madd(B.C(r, 1), v[W + l], madd(B.C(r, 0), v[l], P0[r * W + l])));
       continue;
     }
-    if (!B.K_identity) {
+    if (!L.K_identity) {
       alignas(64) double u[3 * W];
       for (int r = 0; r < 3; ++r)
         for (int l = 0; l < W; ++l)
-          u[r * W + l] = madd(B.K(r, 2), v[2 * W + l], madd(B.K(r, 1), v[W + l], B.K(r, 0) * v[l]));
+          u[r * W + l] = madd(L.K(r, 2), v[2 * W + l], madd(L.K(r, 1), v[W + l], L.K(r, 0) * v[l]));
       for (int e = 0; e < 3 * W; ++e) v[e] = u[e];
     }
     add_mul<W>(P0, Qp, v, P);

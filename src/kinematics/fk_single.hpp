@@ -8,20 +8,19 @@
 // level by level, so consecutive bones rarely depend on each other and their
 // chains of dependent operations overlap.
 //
-// With Q_b = R_b·C_b (the bone's own axes in world; conventions.md's
-// R_b = R_parent·C_b·M_b·C_b⁻¹), the recursion needs no C_b⁻¹ at run time:
-//   Q_b = Q_parent·K_b·M_b,   K_b = C_parent⁻¹·C_b (constant, Skeleton::finalize),
-//   p_b = p_parent + Q_b·(l_b·C_b⁻¹·d_b),
-// and M_b = R_n·…·R_1 (first-listed dof applied first) is applied as elementary
-// rotations, each touching two columns. Special cases that save the 3×3 product:
-// a parent whose R is the identity in every pose-only pose (Q_b starts as C_b),
-// K_b = I, and leaves, whose end point only needs M_b applied to one vector.
+// The recursion and its tables are those of the evaluation plan
+// (src/core/kinematic_plan.hpp): Q_b = Q_parent·K_b·M_b, s_b = p_parent +
+// Q_parent·t_b, p_b = s_b + Q_b·e_b, M_b applied as elementary rotations, each
+// touching two columns. Special cases that save the 3×3 product: a parent whose
+// R is the identity in every pose-only pose (Q_b starts as C_b), K_b = I, and
+// leaves, whose end point only needs M_b applied to one vector.
 //
 // Per element these are the operations of fk_batch.hpp in the same order, with
 // the same fused multiply-adds, so batch and single-pose results are bit-identical.
 #include <cstddef>
 #include <cstring>
 
+#include "../core/kinematic_plan.hpp"
 #include "posegeo/skeleton.hpp"
 #include "sincos.hpp"
 
@@ -63,6 +62,7 @@ inline constexpr int kPad = 4;
 inline std::size_t single_frames_size(const Skeleton& s) { return 3 * kPad * static_cast<std::size_t>(s.num_bones()); }
 inline std::size_t single_positions_size(const Skeleton& s) { return kPad * static_cast<std::size_t>(s.joints()); }
 inline std::size_t single_axes_size(const Skeleton& s) { return kPad * static_cast<std::size_t>(s.dofs); }
+inline std::size_t single_pivots_size(const Skeleton& s) { return kPad * static_cast<std::size_t>(s.num_bones()); }
 
 // Q·R_a(θ) on the columns: q_i' = c·q_i + s·q_j, q_j' = c·q_j − s·q_i.
 [[gnu::always_inline]] inline void turn_columns(vec4& qi, vec4& qj, double s, double c) {
@@ -86,39 +86,52 @@ template <int A>
 //            and for all bones when kAllFrames or kAxes
 //   pos:     joint positions, [joint][4] (joint 0, the root, is 0)
 //   axes:    when kAxes, the world axis of every dof, [dof][4]
+//   pivots:  when kAxes, the pivot s_b of every bone, [bone][4]
 // Leaf end points always come from the vector form, so F agrees bit-for-bit
 // between the variants (and with fk_batch_pass).
 template <bool kAxes, bool kAllFrames>
 void fk_single(const Skeleton& s, const double* __restrict sn, const double* __restrict cs,
-               double* __restrict frames, double* __restrict pos, double* __restrict axes) {
+               double* __restrict frames, double* __restrict pos, double* __restrict axes,
+               double* __restrict pivots = nullptr) {
+  const KinematicPlan& plan = detail::plan(s);
   vstore(pos, vsplat(0.0));
   // Level by level: consecutive bones rarely depend on each other, so their
   // chains of dependent operations overlap.
-  for (int b : s.breadth_order) {
+  for (int b : plan.breadth_order) {
     const Bone& B = s.bones[b];
+    const JointPlan& L = plan.bones[b];
     const int nd = static_cast<int>(B.dofs.size());
     const Axis* dofs = B.dofs.data();
-    const vec4 P0 = vload(pos + kPad * (B.parent + 1));
+    vec4 P0 = vload(pos + kPad * (B.parent + 1));
     double* P = pos + kPad * (b + 1);
     const double* Qp = B.parent < 0 ? nullptr : frames + 3 * kPad * B.parent;
     const double* sb = sn + B.dof_offset;
     const double* cb = cs + B.dof_offset;
-    const double o[3] = {B.length * B.local_direction[0], B.length * B.local_direction[1],
-                         B.length * B.local_direction[2]};
+    const double o[3] = {L.end[0], L.end[1], L.end[2]};
+    if (L.has_offset) {  // the pivot: p_parent + Q_parent·t
+      if (L.fixed_parent) {
+        P0 = P0 + vload3(L.fixed_offset.data());
+      } else {
+        P0 = vmadd(vload(Qp + 2 * kPad), vsplat(L.offset[2]),
+                   vmadd(vload(Qp + kPad), vsplat(L.offset[1]), vmadd(vload(Qp), vsplat(L.offset[0]), P0)));
+      }
+    }
+    if constexpr (kAxes) vstore(pivots + kPad * b, P0);
 
-    if (!B.leaf || kAxes || kAllFrames) {
-      // Q = Q_parent·K·R_n·…·R_1, right-multiplied from the last dof to the first.
+    if (!L.leaf || kAxes || kAllFrames) {
+      // Q = Q_parent·K·M, M's rotations right-multiplied in the plan's step order.
       vec4 q[3];
-      if (B.fixed_parent) {
+      if (L.fixed_parent) {
         for (int c = 0; c < 3; ++c) q[c] = vload3(B.C.data() + 3 * c);
-      } else if (B.K_identity) {
+      } else if (L.K_identity) {
         for (int c = 0; c < 3; ++c) q[c] = vload(Qp + kPad * c);
       } else {
         const vec4 p0 = vload(Qp), p1 = vload(Qp + kPad), p2 = vload(Qp + 2 * kPad);
         for (int c = 0; c < 3; ++c)
-          q[c] = vmadd(p2, vsplat(B.K(2, c)), vmadd(p1, vsplat(B.K(1, c)), p0 * vsplat(B.K(0, c))));
+          q[c] = vmadd(p2, vsplat(L.K(2, c)), vmadd(p1, vsplat(L.K(1, c)), p0 * vsplat(L.K(0, c))));
       }
-      for (int k = nd - 1; k >= 0; --k) {
+      for (int i = 0; i < nd; ++i) {
+        const int k = L.steps[i];
         // R_k turns about its own axis, so that column of Q_parent·K·R_n·…·R_k is
         // the world axis of dof k.
         [[maybe_unused]] double* w = kAxes ? axes + kPad * (B.dof_offset + k) : nullptr;
@@ -139,14 +152,15 @@ void fk_single(const Skeleton& s, const double* __restrict sn, const double* __r
       }
       double* Q = frames + 3 * kPad * b;
       for (int c = 0; c < 3; ++c) vstore(Q + kPad * c, q[c]);
-      if (!B.leaf) {
+      if (!L.leaf) {
         vstore(P, vmadd(q[2], vsplat(o[2]), vmadd(q[1], vsplat(o[1]), vmadd(q[0], vsplat(o[0]), P0))));
         continue;
       }
     }
-    // Leaf: p = p_parent + Q_parent·K·(R_n·…·R_1·offset).
+    // Leaf: p = s + Q_parent·K·(M·e), M's rotations applied to the vector last step first.
     double v[3] = {o[0], o[1], o[2]};
-    for (int k = 0; k < nd; ++k) {
+    for (int i = nd - 1; i >= 0; --i) {
+      const int k = L.steps[i];
       switch (dofs[k]) {
         case Axis::X: turn_point<0>(v, sb[k], cb[k]); break;
         case Axis::Y: turn_point<1>(v, sb[k], cb[k]); break;
@@ -154,11 +168,11 @@ void fk_single(const Skeleton& s, const double* __restrict sn, const double* __r
       }
     }
     vec4 a[3];  // the columns that take v to world: C_b, or Q_parent after K
-    if (B.fixed_parent) {
+    if (L.fixed_parent) {
       for (int c = 0; c < 3; ++c) a[c] = vload3(B.C.data() + 3 * c);
     } else {
-      if (!B.K_identity) {
-        const vec4 k0 = vload3(B.K.data()), k1 = vload3(B.K.data() + 3), k2 = vload3(B.K.data() + 6);
+      if (!L.K_identity) {
+        const vec4 k0 = vload3(L.K.data()), k1 = vload3(L.K.data() + 3), k2 = vload3(L.K.data() + 6);
         vec4 u = vmadd(k2, vsplat(v[2]), vmadd(k1, vsplat(v[1]), k0 * vsplat(v[0])));
         for (int r = 0; r < 3; ++r) v[r] = u[r];
       }

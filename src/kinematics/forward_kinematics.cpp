@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../core/kinematic_plan.hpp"
 #include "fk_batch.hpp"
 #include "fk_single.hpp"
 #include "scratch.hpp"
@@ -54,10 +55,13 @@ Eigen::VectorXd forward_kinematics_global(const Skeleton& s, const Eigen::Ref<co
   // Every world rotation has R_root on its left, every position p_root added:
   // the global pose is the pose-only one moved rigidly.
   Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
-  for (int channel : s.root.order)
-    if (channel >= 3 && channel < 6) M = axis_rotation(static_cast<Axis>(channel - 3), root[channel]) * M;
+  for (int channel : s.root.order) {
+    if (channel < 3 || channel >= 6) continue;
+    const Eigen::Matrix3d Rc = axis_rotation(static_cast<Axis>(channel - 3), root[channel]);
+    M = s.root.product == DofProduct::FirstAppliedFirst ? Eigen::Matrix3d(Rc * M) : Eigen::Matrix3d(M * Rc);
+  }
   const Eigen::Matrix3d R = s.root.C * M * s.root.C.transpose();
-  const Eigen::Vector3d p = root.head<3>();
+  const Eigen::Vector3d p = s.root.offset + root.head<3>();
   for (int j = 0; j < s.joints(); ++j) F.segment<3>(3 * j) = p + R * F.segment<3>(3 * j);
   return F;
 }
@@ -72,11 +76,25 @@ void bone_directions(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>&
   auto [sn, cs, frames, pos] = a;
   detail::sincos_array(theta.data(), sn, cs, s.dofs);
   detail::fk_single<false, true>(s, sn, cs, frames, pos, nullptr);
-  // u_b = R_b·d_b = Q_b·C_b⁻¹·d_b.
+  // u_b = R_b·d_b = Q_b·C_b⁻¹·d_b, plus the placement's direction Q_parent·t̂_b
+  // (BVH segments: parent joint to this one; ASF bones have t_b = 0).
+  const detail::KinematicPlan& plan = detail::plan(s);
   for (int b = 0; b < s.num_bones(); ++b) {
     const double* Q = frames + 3 * detail::kPad * b;
-    const Eigen::Vector3d& d = s.bones[b].local_direction;
+    const detail::JointPlan& L = plan.bones[b];
+    const Eigen::Vector3d& d = L.direction;
     for (int r = 0; r < 3; ++r) u(r, b) = Q[r] * d[0] + Q[detail::kPad + r] * d[1] + Q[2 * detail::kPad + r] * d[2];
+    if (L.has_offset) {
+      const Eigen::Vector3d& t = L.offset_direction;
+      const int p = s.bones[b].parent;
+      if (p < 0) {
+        u.col(b) += t;
+      } else {
+        const double* Qp = frames + 3 * detail::kPad * p;
+        for (int r = 0; r < 3; ++r)
+          u(r, b) += Qp[r] * t[0] + Qp[detail::kPad + r] * t[1] + Qp[2 * detail::kPad + r] * t[2];
+      }
+    }
   }
 }
 

@@ -1,9 +1,10 @@
 // Analytic Jacobian J = ∂F/∂θ and the metric tensor G = JᵀJ.
 //
 // Turning dof k (of bone b, world axis w_k) by dθ turns the whole subtree at and
-// below b's end about the line through b's start point p_s, so
-//   ∂p_j/∂θ_k = w_k × (p_j − p_s)  for every joint j in that subtree, 0 elsewhere.
-// fk_single<kAxes> yields every w_k with the positions in one pass.
+// below b's end about the line through b's pivot s_b (its start point: the
+// parent's end for ASF, the joint itself for BVH), so
+//   ∂p_j/∂θ_k = w_k × (p_j − s_b)  for every joint j in that subtree, 0 elsewhere.
+// fk_single<kAxes> yields every w_k and s_b with the positions in one pass.
 // GCC 12 flags Eigen's AVX-512 product kernel (used by metric_tensor) with
 // false -Wmaybe-uninitialized warnings.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -28,6 +29,7 @@ thread_local Eigen::MatrixXd jacobian_scratch;
 struct PoseAxes {
   const double* pos;
   const double* axes;
+  const double* pivots;
 };
 
 PoseAxes pose_axes(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta, const char* what) {
@@ -35,13 +37,14 @@ PoseAxes pose_axes(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& t
     throw std::invalid_argument(std::string(what) + ": θ has " + std::to_string(theta.size()) +
                                 " entries, the skeleton " + std::to_string(s.dofs) + " dofs");
   const std::size_t nd = s.dofs;
-  double* a[5];
-  scratch.get({nd, nd, detail::single_frames_size(s), detail::single_positions_size(s), detail::single_axes_size(s)},
+  double* a[6];
+  scratch.get({nd, nd, detail::single_frames_size(s), detail::single_positions_size(s), detail::single_axes_size(s),
+               detail::single_pivots_size(s)},
               a);
-  auto [sn, cs, frames, pos, axes] = a;
+  auto [sn, cs, frames, pos, axes, pivots] = a;
   detail::sincos_array(theta.data(), sn, cs, s.dofs);
-  detail::fk_single<true, false>(s, sn, cs, frames, pos, axes);
-  return {pos, axes};
+  detail::fk_single<true, false>(s, sn, cs, frames, pos, axes, pivots);
+  return {pos, axes, pivots};
 }
 
 // Calls f(j, k, c0, c1, c2) with (c0, c1, c2) = w_k × (p_j − p_s) for every nonzero
@@ -49,13 +52,14 @@ PoseAxes pose_axes(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& t
 template <class F>
 inline void for_each_block(const Skeleton& s, const PoseAxes& pa, F&& f) {
   const int n = s.num_bones();
+  const std::vector<int>& subtree_end = detail::plan(s).subtree_end;
   for (int i = 0; i < n; ++i) {
     const Bone& B = s.bones[s.order[i]];
     const int nd = static_cast<int>(B.dofs.size());
     if (nd == 0) continue;
-    const double* ps = pa.pos + detail::kPad * (B.parent + 1);
+    const double* ps = pa.pivots + detail::kPad * s.order[i];
     const double* w = pa.axes + detail::kPad * B.dof_offset;
-    for (int m = i; m < s.subtree_end[i]; ++m) {
+    for (int m = i; m < subtree_end[i]; ++m) {
       const int j = s.order[m] + 1;
       const double* p = pa.pos + detail::kPad * j;
       const double d0 = p[0] - ps[0], d1 = p[1] - ps[1], d2 = p[2] - ps[2];

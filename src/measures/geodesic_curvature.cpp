@@ -1,14 +1,23 @@
 #include "geodesic_curvature.hpp"
 
+#include "../core/kinematic_plan.hpp"
+
 namespace posegeo::detail {
 
 CurvatureTerm::CurvatureTerm(const Skeleton& s)
     : s_(s), R_(s.num_bones()), P_(s.num_bones()), A_(s.num_bones()), W_(s.num_bones()), axes_(3, s.dofs) {
   for (int b = 0; b < s.num_bones(); ++b) {
     const Bone& B = s.bones[b];
-    for (int q = 0; q < static_cast<int>(B.dofs.size()); ++q) {
+    const int nd = static_cast<int>(B.dofs.size());
+    const bool first_applied_first = B.product == DofProduct::FirstAppliedFirst;
+    for (int q = 0; q < nd; ++q) {
       const int l = B.dof_offset + q;
-      for (int k = l; k < B.dof_offset + static_cast<int>(B.dofs.size()); ++k) pairs_.push_back(k), pairs_.push_back(l);
+      // (k, l) with dof k applied after dof l (nearer the parent), l itself included.
+      if (first_applied_first) {
+        for (int k = l; k < B.dof_offset + nd; ++k) pairs_.push_back(k), pairs_.push_back(l);
+      } else {
+        for (int k = B.dof_offset; k <= l; ++k) pairs_.push_back(k), pairs_.push_back(l);
+      }
       for (int a = B.parent; a >= 0; a = s.bones[a].parent)
         for (std::size_t r = 0; r < s.bones[a].dofs.size(); ++r)
           pairs_.push_back(s.bones[a].dof_offset + static_cast<int>(r)), pairs_.push_back(l);
@@ -19,12 +28,15 @@ CurvatureTerm::CurvatureTerm(const Skeleton& s)
 void CurvatureTerm::compute(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::VectorXd>& F,
                             const Eigen::Ref<const Eigen::VectorXd>& w, Eigen::Ref<Eigen::MatrixXd> S) {
   const Skeleton& s = s_;
-  // World axes: with T = R_parent·C_b, ω of the last-listed dof is T·e, and each
-  // earlier one sees the later ones applied: ω_q = R_p·C·R_n⋯R_{q+1}·e_q.
+  // World axes: with T = R_parent·C_b, ω of the dof that multiplies first (the
+  // plan's first step; ASF: the last-listed) is T·e, and each later step sees the
+  // earlier ones applied: for ASF ω_q = R_p·C·R_n⋯R_{q+1}·e_q.
+  const KinematicPlan& kp = plan(s);
   for (int b : s.order) {
     const Bone& B = s.bones[b];
     Eigen::Matrix3d T = (B.parent < 0 ? Eigen::Matrix3d::Identity() : R_[B.parent]) * B.C;
-    for (int q = static_cast<int>(B.dofs.size()) - 1; q >= 0; --q) {
+    for (int i = 0; i < static_cast<int>(B.dofs.size()); ++i) {
+      const int q = kp.bones[b].steps[i];
       const int axis = static_cast<int>(B.dofs[q]);
       axes_.col(B.dof_offset + q) = T.col(axis);
       T = T * axis_rotation(B.dofs[q], theta[B.dof_offset + q]);
@@ -39,7 +51,10 @@ void CurvatureTerm::compute(const Eigen::Ref<const Eigen::VectorXd>& theta, cons
   }
   for (auto it = s.order.rbegin(); it != s.order.rend(); ++it) {
     const int b = *it, parent = s.bones[b].parent;
-    const Eigen::Vector3d o = F.segment<3>(3 * (parent + 1));
+    // The pivot: the parent's end, moved by the placement (BVH: the joint itself).
+    Eigen::Vector3d o = F.segment<3>(3 * (parent + 1));
+    if (kp.bones[b].has_offset)
+      o += parent < 0 ? s.bones[b].offset : Eigen::Vector3d(R_[parent] * s.bones[parent].C * s.bones[b].offset);
     Eigen::Matrix3d M = P_[b] - o * W_[b].transpose();
     A_[b] = M - M.trace() * Eigen::Matrix3d::Identity();
     if (parent >= 0) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pairwise_kernels.hpp"
+#include "posegeo/error.hpp"
 #include "pairwise_scratch.hpp"
 #include "pairwise_simd.hpp"
 #include "pairwise_tiles.hpp"
@@ -23,43 +24,54 @@ LinePlan make_line_plan(const Skeleton& s) {
   const int n = s.num_bones();
   std::vector<int> slot_of(n, -1);
   std::vector<bool> moving(n, false);
+  const KinematicPlan& kp = plan(s);
   for (int i = 0; i < n; ++i) {
     const int b = s.order[i];
     const Bone& B = s.bones[b];
+    const JointPlan& L = kp.bones[b];
     const int parent = B.parent;
-    const bool leaf = s.subtree_end[i] == i + 1;
-    const Eigen::Vector3d offset = B.length * B.local_direction;
-    moving[b] = !B.fixed_parent || !B.dofs.empty();
+    const bool leaf = kp.subtree_end[i] == i + 1;
+    const Eigen::Vector3d& offset = L.end;
+    moving[b] = !L.fixed_parent || !B.dofs.empty();
     if (!moving[b]) {
-      // Constant: p_b = p_parent + C_b·offset (Q_b = C_b), evaluated once here.
+      // Constant: p_b = p_parent + C_parent·t_b + C_b·offset (Q_b = C_b), evaluated once here.
       const double* P0 = &p.fixed_pos[3 * (parent + 1)];
       for (int r = 0; r < 3; ++r)
-        p.fixed_pos[3 * (b + 1) + r] = P0[r] + (B.C.row(r).dot(offset));
+        p.fixed_pos[3 * (b + 1) + r] = (P0[r] + L.fixed_offset[r]) + (B.C.row(r).dot(offset));
       continue;
     }
     LineStep st;
     st.leaf = leaf;
-    st.parent_fixed = B.fixed_parent;
-    st.K_identity = B.K_identity;
+    st.parent_fixed = L.fixed_parent;
+    st.K_identity = L.K_identity;
+    st.has_offset = L.has_offset;
     st.ndof = static_cast<int>(B.dofs.size());
-    for (int k = 0; k < st.ndof; ++k) st.axis[k] = B.dofs[k];
+    if (st.ndof > LineStep::kMaxDofs)
+      throw UsageError("geodesic-approx matrices: bone '" + B.name + "' has more than " +
+                       std::to_string(LineStep::kMaxDofs) + " dofs");
+    for (int k = 0; k < st.ndof; ++k) {
+      st.dof[k] = L.steps[k];
+      st.axis[k] = B.dofs[L.steps[k]];
+    }
     st.dof0 = B.dof_offset;
     st.joint = b + 1;
     st.parent_joint = parent + 1;
     st.parent_slot = parent >= 0 ? slot_of[parent] : -1;
     for (int e = 0; e < 9; ++e) {
       st.C[e] = B.C.data()[e];
-      st.K[e] = B.K.data()[e];
+      st.K[e] = L.K.data()[e];
     }
-    const Eigen::Vector3d offset_K = B.K * offset;
+    const Eigen::Vector3d offset_K = L.K * offset;
     for (int r = 0; r < 3; ++r) {
       st.offset[r] = offset[r];
       st.offset_K[r] = offset_K[r];
+      st.t[r] = L.offset[r];
+      st.t_fixed[r] = L.fixed_offset[r];
     }
     if (!leaf) {
-      if (B.fixed_parent) {
+      if (L.fixed_parent) {
         st.frame = LineStep::Frame::kFixed;
-      } else if (B.K_identity) {
+      } else if (L.K_identity) {
         st.frame = st.ndof == 0 ? LineStep::Frame::kAlias : LineStep::Frame::kCopy;
       } else {
         st.frame = LineStep::Frame::kMulK;
@@ -152,6 +164,15 @@ POSEGEO_INLINE void add_mul(const vd* base, const M& A, const V& v, vd& p0, vd& 
     const vd* P0 = pos + 3 * st.parent_joint;
     const vd* t = cs + 2 * st.dof0;
     vd p0, p1, p2;
+    vd pivot[3];
+    if (st.has_offset) {  // s = p_parent + Q_parent·t
+      if (st.parent_fixed) {
+        for (int r = 0; r < 3; ++r) pivot[r] = P0[r] + st.t_fixed[r];
+      } else {
+        add_mul(P0, frames + 9 * st.parent_slot, st.t, pivot[0], pivot[1], pivot[2]);
+      }
+      P0 = pivot;
+    }
     if (!st.leaf) {
       // Q = Q_parent·K·R_n·…·R_1 in registers, right-multiplied from the last dof to the first.
       vd Q[9];
@@ -170,7 +191,7 @@ POSEGEO_INLINE void add_mul(const vd* base, const M& A, const V& v, vd& p0, vd& 
               Q[3 * col + r] = Qp[6 + r] * st.K[3 * col + 2] + (Qp[3 + r] * st.K[3 * col + 1] + Qp[r] * st.K[3 * col]);
           break;
       }
-      for (int k = st.ndof - 1; k >= 0; --k) rotate_columns(Q, st.axis[k], t[2 * k], t[2 * k + 1]);
+      for (int i = 0; i < st.ndof; ++i) rotate_columns(Q, st.axis[i], t[2 * st.dof[i]], t[2 * st.dof[i] + 1]);
       if (st.frame != LineStep::Frame::kAlias) {
         vd* out = frames + 9 * st.slot;
         for (int e = 0; e < 9; ++e) out[e] = Q[e];
@@ -180,7 +201,7 @@ POSEGEO_INLINE void add_mul(const vd* base, const M& A, const V& v, vd& p0, vd& 
       // Leaf: p = p_parent + Q_parent·K·(R_n·…·R_1·offset).
       const double* o = st.ndof == 0 ? st.offset_K : st.offset;
       vd v[3] = {splat(o[0]), splat(o[1]), splat(o[2])};
-      for (int k = 0; k < st.ndof; ++k) rotate_vector(v, st.axis[k], t[2 * k], t[2 * k + 1]);
+      for (int i = st.ndof - 1; i >= 0; --i) rotate_vector(v, st.axis[i], t[2 * st.dof[i]], t[2 * st.dof[i] + 1]);
       if (st.parent_fixed) {
         add_mul(P0, st.C, v, p0, p1, p2);
       } else {

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "../core/kinematic_plan.hpp"
 #include "posegeo/skeleton.hpp"
 
 namespace posegeo::detail {
@@ -31,14 +32,19 @@ struct LineStep {
   bool leaf = false;            // no child: only the end point is needed
   bool parent_fixed = false;    // R_parent ≡ I (pose-only): Q_b starts as C_b
   bool K_identity = true;
+  bool has_offset = false;      // the pivot is p_parent + Q_parent·t (BVH placements)
   int ndof = 0;
-  Axis axis[3]{};
+  static constexpr int kMaxDofs = 8;
+  Axis axis[kMaxDofs]{};        // in the order they right-multiply Q (the plan's steps)
+  int dof[kMaxDofs]{};          // their dofs, relative to dof0
   int dof0 = 0;                 // first dof in θ
   int joint = 0, parent_joint = 0;
   int slot = -1, parent_slot = -1;  // frame slots (Q of this bone, of the parent)
   double C[9]{}, K[9]{};        // column-major
   double offset[3]{};           // l_b·C_b⁻¹·d_b
   double offset_K[3]{};         // K·offset (leaves without dofs)
+  double t[3]{};                // placement t_b in the parent's axes
+  double t_fixed[3]{};          // C_parent·t_b (parent_fixed)
 };
 
 struct LinePlan {

@@ -105,7 +105,24 @@ double geodesic_approx_distance(const Skeleton& s, PoseRef_ a, PoseRef_ b, int s
   return geodesic_approx_distance(s, a, b, Fa, Fb, segments);
 }
 
-double distance(const Skeleton& s, Metric m, PoseRef_ a, PoseRef_ b, const MeasureOptions& options) {
+bool evaluated_from_first(PoseRef_ a, PoseRef_ b) {
+  const Eigen::Index n = std::min(a.size(), b.size());
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (a[k] != b[k]) return a[k] < b[k];
+  return true;
+}
+
+GeodesicOptions geodesic_options(const MeasureOptions& options) {
+  GeodesicOptions g = options.geodesic;
+  g.segments = options.segments;
+  g.limits = options.limits;
+  return g;
+}
+
+double distance(const Skeleton& s, Metric m, PoseRef_ a0, PoseRef_ b0, const MeasureOptions& options) {
+  const bool forward = evaluated_from_first(a0, b0);
+  PoseRef_ a = forward ? a0 : b0;
+  PoseRef_ b = forward ? b0 : a0;
   switch (m) {
     case Metric::Angle:
       detail::check_pose(s, a, "pose a");
@@ -114,12 +131,7 @@ double distance(const Skeleton& s, Metric m, PoseRef_ a, PoseRef_ b, const Measu
     case Metric::Position: return position_distance(s, a, b);
     case Metric::Spheres: return spheres_distance(s, a, b);
     case Metric::GeodesicApprox: return geodesic_approx_distance(s, a, b, options.segments);
-    case Metric::Geodesic: {
-      GeodesicOptions g;
-      g.segments = options.segments;
-      g.limits = options.limits;
-      return geodesic(s, a, b, g).summary.length;
-    }
+    case Metric::Geodesic: return geodesic(s, a, b, geodesic_options(options)).summary.length;
   }
   throw UsageError("unknown metric");
 }

@@ -55,7 +55,12 @@ void compute(const Skeleton& s, const detail::Rows& a, const detail::Rows* b, Ei
     }
     case Metric::Spheres: detail::spheres_distances(s, a, b, run); return;
     case Metric::GeodesicApprox: detail::line_distances(s, a, b, o.segments, run); return;
-    case Metric::Geodesic: detail::geodesic_distances(s, a, b, o.segments, o.limits, run); return;
+    case Metric::Geodesic: detail::geodesic_distances(s, a, b, [&] {
+        GeodesicOptions g = o.geodesic;
+        g.segments = o.segments;
+        g.limits = o.limits;
+        return g;
+      }(), run); return;
   }
   throw UsageError("unknown metric");
 }

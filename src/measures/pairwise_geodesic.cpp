@@ -15,14 +15,11 @@
 
 namespace posegeo::detail {
 
-void geodesic_distances(const Skeleton& s, const Rows& a, const Rows* b, int segments,
-                        bool limits, const KernelRun& run) {
+void geodesic_distances(const Skeleton& s, const Rows& a, const Rows* b, const GeodesicOptions& options,
+                        const KernelRun& run) {
   const Shape sh{a.rows(), b ? b->rows() : a.rows(), b == nullptr, run.out};
   if (sh.rows == 0 || sh.cols == 0) return;
   const Rows& bset = b ? *b : a;
-  GeodesicOptions options;
-  options.segments = segments;
-  options.limits = limits;
   std::string why;
   if (!options.IsValid(&why)) throw UsageError("geodesic: " + why);
 

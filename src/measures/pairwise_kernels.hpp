@@ -9,6 +9,7 @@
 
 #include "pairwise_parallel.hpp"
 #include "posegeo/motion.hpp"
+#include "posegeo/geodesic.hpp"
 #include "posegeo/skeleton.hpp"
 
 namespace posegeo::detail {
@@ -33,12 +34,12 @@ void line_distances(const Skeleton& s, const Rows& a, const Rows* b, int segment
                     const KernelRun& run);
 
 // geodesic (geodesic.hpp) per pair.
-void geodesic_distances(const Skeleton& s, const Rows& a, const Rows* b, int segments,
-                        bool limits, const KernelRun& run);
+void geodesic_distances(const Skeleton& s, const Rows& a, const Rows* b, const GeodesicOptions& options,
+                        const KernelRun& run);
 
 // The pose a pair's line starts from: the lexicographically smaller θ, so a
 // pair's value does not depend on its order (exact symmetry, and cross equals
-// pairwise bit for bit).
+// pairwise bit for bit): the rule of evaluated_from_first (measures.hpp).
 inline bool lex_less(const double* x, const double* y, int n) {
   for (int k = 0; k < n; ++k)
     if (x[k] != y[k]) return x[k] < y[k];

@@ -10,6 +10,8 @@
 // at their next task and is rethrown to the caller.
 #include <omp.h>
 
+#include "posegeo/threads.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -28,7 +30,7 @@ struct OutView {
   double& operator()(std::ptrdiff_t r, std::ptrdiff_t c) const { return data[c * ld + r]; }
 };
 
-inline int resolve_threads(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
+inline int resolve_threads(int threads) { return thread_count(threads); }  // the one rule (threads.hpp)
 
 // Runs `task(t, workspace)` for t in [0, tasks); each returns the pairs it did.
 // `make_workspace()` is called once per thread (O(threads) scratch memory).

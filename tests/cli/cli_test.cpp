@@ -143,7 +143,9 @@ TEST_F(CliTest, GeodesicWritesAPlayableMotion) {
                      " --segments 8 --out " + quote(out.string()) + " --json");
     EXPECT_EQ(j["out"], out.string());
     ASSERT_TRUE(fs::exists(out));
-    Json info = json_of("info --asf " + quote(asf16) + " " + quote(out.string()) + " --json");
+    // A BVH is its own model (the ASF's names do not match its joints).
+    Json info = json_of("info " + (ext == ".amc" ? "--asf " + quote(asf16) + " " : std::string()) +
+                        quote(out.string()) + " --json");
     EXPECT_EQ(info["motion"]["frames"], 9);
   }
   // The AMC's end frames are the two poses.
@@ -178,8 +180,8 @@ TEST_F(CliTest, MatrixIsTheLibrarysMeasureAndNumpyReadsIt) {
   EXPECT_NEAR(D(1, 3), (m.theta.row(10) - m.theta.row(30)).norm(), 1e-12);
   EXPECT_EQ(D(4, 4), 0.0);
   std::string tsv = posegeo::test::slurp(labels);
-  EXPECT_EQ(tsv.rfind("row\tfile\tindex\n0\t", 0), 0u);
-  EXPECT_NE(tsv.find("\n11\t" + walk02 + "\t10\n"), std::string::npos);
+  EXPECT_EQ(tsv.rfind("row\tfile\tindex\ttime\ttrial\tlabel\n0\t", 0), 0u);
+  EXPECT_NE(tsv.find("\n11\t" + walk02 + "\t10\t" + std::to_string(10.0 / 120).substr(0, 6)), std::string::npos);
   auto py = posegeo::test::run(std::string(POSEGEO_PYTHON3) + " -c " +
                                quote("import numpy as np,sys; D=np.load(sys.argv[1]); "
                                      "assert D.dtype==np.float64 and D.shape==(20,20); "
@@ -194,7 +196,7 @@ TEST_F(CliTest, UsageErrorsExitWithTwo) {
   struct Case {
     std::string args, message;
   } cases[] = {
-      {"distance --asf " + quote(asf16) + " " + a + " " + quote(run16 + "@99999"), "past the end"},
+      {"distance --asf " + quote(asf16) + " " + a + " " + quote(run16 + "@99999"), "is outside"},
       {"distance --asf " + quote(asf16) + " " + a + " " + quote(run16 + "@x"), "@"},
       {"distance --asf " + quote(asf16) + " " + a + " " + a + " --metric nonsense", "unknown metric"},
       {"distance --asf " + quote(asf16) + " " + a + " " + a + " --segments 0", "segments"},
@@ -202,7 +204,7 @@ TEST_F(CliTest, UsageErrorsExitWithTwo) {
        "does not exist"},
       {"matrix --asf " + quote(asf16) + " " + quote(run16) + " --metric angle --frames 99999:100000 --out " +
            quote((tmp / "D.npy").string()),
-       "past the end"},
+       "is outside"},
       {"nonsense", ""},
   };
   for (const auto& c : cases) {

@@ -95,7 +95,8 @@ TEST(FuzzRegressions, PoseRef) {
 TEST(FuzzRegressions, HarnessAcceptsGoodAndRejectsBad) {
   EXPECT_NO_THROW(posegeo::fuzz::run_bvh(bytes(fs::path(POSEGEO_TEST_DATA) / "mini.bvh")));
   EXPECT_NO_THROW(posegeo::fuzz::run_asf(bytes(fs::path(POSEGEO_TEST_DATA) / "mini.asf")));
-  EXPECT_THROW(posegeo::fuzz::run_pose_ref("x.amc@-1"), posegeo::UsageError);
+  EXPECT_NO_THROW(posegeo::fuzz::run_pose_ref("x.amc@-1"));  // from the end
+  EXPECT_THROW(posegeo::fuzz::run_pose_ref("x.amc@-"), posegeo::UsageError);
   EXPECT_THROW(posegeo::fuzz::run_bvh("HIERARCHY\nROOT a\n{\n"), posegeo::InputError);
 }
 

@@ -20,6 +20,7 @@ struct BvhJoint {
   Eigen::Vector3d offset{0, 0, 0};
   std::vector<BvhChannel> channels;
   int channel_offset = 0;    // index of the first channel in a frame row
+  long line = 0;             // where the joint was declared (for messages)
 };
 
 struct BvhMotion {
@@ -40,6 +41,22 @@ struct BvhMotion {
 
 BvhMotion read_bvh(const std::string& path);
 BvhMotion parse_bvh(std::string_view text, const std::string& name);
+
+// BVH as a kinematic model (conventions.md, "BVH as a kinematic model"): the
+// root is the BVH ROOT, every other JOINT and End Site a bone in file order
+// (offset = OFFSET, no ASF direction), θ = the rotation channels of every
+// non-root joint in file order, in radians, composed as listed. Non-root
+// position channels that are constant over the frames join the OFFSET; ones
+// that vary are an InputError naming the joint and channel (the motion is not a
+// pose of a rigid skeleton).
+Skeleton bvh_skeleton(const BvhMotion& bvh);
+// The motion on that model: θ (radians) and the root's channels (TX TY TZ RX RY RZ).
+Motion bvh_motion(const BvhMotion& bvh, const Skeleton& model);
+
+// BVH of a motion on any model: a BVH model keeps its hierarchy, OFFSETs and
+// channel order (the same rig re-imports in Blender or three.js); an ASF model
+// goes through to_bvh.
+BvhMotion make_bvh(const Motion& motion, const Skeleton& model);
 
 // Converts an ASF skeleton and its motion to BVH: one JOINT per bone at the bone's
 // start, ZXY rotation channels, End Sites at leaf bone ends, so the BVH's joint

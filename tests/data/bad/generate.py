@@ -190,7 +190,8 @@ put('truncated_hierarchy.bvh', cut, 'bvh', 3, "unexpected end of file: missing '
 t = 'HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\n}\nMOTION\nFrames: 5\nFrame Time: 0.1\n'
 put('no_channels_frames.bvh', t, 'bvh', 3, "a BVH without channels cannot hold frames ('Frames: 5')", 7)
 put('zero_frames.bvh', BVH[:BVH.index('Frames:')] + 'Frames: 0\nFrame Time: 0.1\n', 'bvh', 0, '', 0)
-put('ends_mid_line.bvh', BVH.rstrip('\n'), 'bvh', 0, '', 0)
+# (mini.bvh's leg has a varying Xposition, which no rigid model holds: here it is constant.)
+put('ends_mid_line.bvh', BVH.replace('90 90 0.5', '90 90 0').rstrip('\n'), 'bvh', 0, '', 0)
 deep = ['HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n']
 deep += ['JOINT j%d\n{\nOFFSET 0 1 0\nCHANNELS 1 Zrotation\n' % i for i in range(10000)]
 deep.append('End Site\n{\nOFFSET 0 1 0\n}\n' + '}\n' * 10001)

@@ -1,0 +1,43 @@
+#pragma once
+// The evaluation plan of a kinematic model (private to posegeo's kernels): the
+// derived tables that forward kinematics, the Jacobian and the straight-line
+// kernel run on, built once by Skeleton::finalize() and shared const.
+//
+// With Q_b = R_b·C_b (the bone's own axes in world; skeleton.hpp's
+// R_b = R_parent·C_b·M_b·C_b⁻¹), the recursion needs no C_b⁻¹ at run time:
+//   Q_b = Q_parent·K_b·M_b,          K_b = C_parent⁻¹·C_b,
+//   s_b = p_parent + Q_parent·t_b    (the joint's pivot; t_b = offset, BVH),
+//   p_b = s_b + Q_b·e_b,             e_b = l_b·C_b⁻¹·d_b (ASF).
+// M_b is applied as elementary rotations, right-multiplied onto Q in the order
+// `steps` lists them (ASF: last-listed dof first, as M = R_n⋯R_1; BVH: first).
+#include <Eigen/Core>
+#include <vector>
+
+#include "posegeo/skeleton.hpp"
+
+namespace posegeo::detail {
+
+struct JointPlan {
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  // C_parent⁻¹·C_b (C_parent = I at the root)
+  bool K_identity = true;    // C_b == C_parent exactly (the product is skipped)
+  bool fixed_parent = true;  // no dof between the root and this bone: pose-only Q_parent ≡ C_parent
+  bool leaf = true;          // no bone has this one as its parent
+  bool has_offset = false;   // t_b ≠ 0
+  Eigen::Vector3d end{0, 0, 0};        // e_b = l_b·C_b⁻¹·d_b
+  Eigen::Vector3d direction{0, 0, 0};  // C_b⁻¹·d_b (bone_directions)
+  Eigen::Vector3d offset{0, 0, 0};     // t_b, in the parent's own axes
+  Eigen::Vector3d fixed_offset{0, 0, 0};  // C_parent·t_b: the world t_b when fixed_parent
+  Eigen::Vector3d offset_direction{0, 0, 0};  // t_b / |t_b| (0 when t_b = 0)
+  // Dof indices of this bone (0..n-1) in the order they right-multiply Q.
+  std::vector<int> steps;
+};
+
+struct KinematicPlan {
+  std::vector<JointPlan> bones;    // per bone
+  std::vector<int> subtree_end;    // per entry i of Skeleton::order: one past the last descendant of order[i]
+  std::vector<int> breadth_order;  // bones level by level (parents first): independent chains interleave
+};
+
+inline const KinematicPlan& plan(const Skeleton& s) { return detail_plan(s); }
+
+}  // namespace posegeo::detail
