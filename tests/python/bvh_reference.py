@@ -1,0 +1,163 @@
+"""An independent BVH evaluator in plain numpy (no posegeo code), for the tests.
+
+It reads a BVH file and gives the positions of every joint and End Site, per
+frame, in file order, by ../shared/docs/conventions.md:
+
+    local  = T(OFFSET) · T(position channels) · R(ch1) · R(ch2) · R(ch3)   (rotations in listed order)
+    global = parent · local
+
+* global positions: the file's own root translation and orientation;
+* pose-only positions ("BVH as a kinematic model"): the root's translation is 0 and
+  its rotation the identity, so the root joint is at the origin (its OFFSET and its
+  position channels are dropped) and every other joint is where the root's frame
+  puts it.
+
+Non-root position channels are evaluated frame by frame as the formula says; the
+function `varying_position_channels` lists those that vary over the frames (the
+kinematic model refuses those).
+
+Run as a script it prints one frame:  bvh_reference.py FILE.bvh [FRAME] [--global]
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+
+import numpy as np
+
+CHANNELS = ("Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation")
+
+
+@dataclasses.dataclass
+class Joint:
+    name: str
+    parent: int
+    end_site: bool
+    offset: np.ndarray
+    channels: list  # channel names as in the file
+    first: int  # column of the first channel in a frame row
+
+
+@dataclasses.dataclass
+class Bvh:
+    joints: list
+    frame_time: float
+    values: np.ndarray  # frames x channels, as in the file (degrees, lengths)
+
+    @property
+    def frames(self) -> int:
+        return self.values.shape[0]
+
+
+def parse(path) -> Bvh:
+    with open(path, "r", encoding="utf-8", newline=None) as f:
+        text = f.read()
+    head, sep, motion = text.partition("MOTION")
+    if not sep:
+        raise ValueError(f"{path}: no MOTION section")
+    tok = head.split()
+    if not tok or tok[0].upper() != "HIERARCHY":
+        raise ValueError(f"{path}: no HIERARCHY")
+    joints: list[Joint] = []
+    stack: list[int] = []
+    pending = None  # (name, end_site) waiting for its '{'
+    ncol = 0
+    i = 1
+    while i < len(tok):
+        t = tok[i]
+        if t in ("ROOT", "JOINT"):
+            pending = (tok[i + 1], False)
+            i += 2
+        elif t == "End":
+            pending = (joints[stack[-1]].name + "_end", True)
+            i += 2  # "End Site"
+        elif t == "{":
+            name, end = pending
+            joints.append(Joint(name, stack[-1] if stack else -1, end, np.zeros(3), [], ncol))
+            stack.append(len(joints) - 1)
+            pending = None
+            i += 1
+        elif t == "}":
+            stack.pop()
+            i += 1
+        elif t == "OFFSET":
+            joints[stack[-1]].offset = np.array([float(x) for x in tok[i + 1 : i + 4]])
+            i += 4
+        elif t == "CHANNELS":
+            n = int(tok[i + 1])
+            ch = tok[i + 2 : i + 2 + n]
+            for c in ch:
+                if c not in CHANNELS:
+                    raise ValueError(f"{path}: unknown channel {c}")
+            j = joints[stack[-1]]
+            j.channels, j.first = list(ch), ncol
+            ncol += n
+            i += 2 + n
+        else:
+            raise ValueError(f"{path}: unexpected {t!r} in HIERARCHY")
+    lines = [ln for ln in motion.splitlines() if ln.strip()]
+    nframes = int(lines[0].split(":", 1)[1])
+    frame_time = float(lines[1].split(":", 1)[1])
+    rows = [[float(x) for x in ln.split()] for ln in lines[2 : 2 + nframes]]
+    values = np.array(rows, dtype=float).reshape(len(rows), ncol)
+    if values.shape[0] != nframes:
+        raise ValueError(f"{path}: {values.shape[0]} frame lines, Frames: {nframes}")
+    return Bvh(joints, frame_time, values)
+
+
+def rotation(axis: str, degrees: float) -> np.ndarray:
+    a = np.radians(degrees)
+    c, s = np.cos(a), np.sin(a)
+    if axis == "X":
+        return np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]])
+    if axis == "Y":
+        return np.array([[c, 0, s], [0, 1.0, 0], [-s, 0, c]])
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+
+
+def positions(bvh: Bvh, frame: int, pose_only: bool = True) -> np.ndarray:
+    """(joints, 3): every joint and End Site of one frame, file order."""
+    row = bvh.values[frame]
+    n = len(bvh.joints)
+    R = [None] * n
+    p = np.zeros((n, 3))
+    for k, j in enumerate(bvh.joints):
+        t = j.offset.astype(float).copy()
+        r = np.eye(3)
+        for c, name in enumerate(j.channels):
+            v = row[j.first + c]
+            if name.endswith("position"):
+                t["XYZ".index(name[0])] += v
+            else:
+                r = r @ rotation(name[0], v)
+        if j.parent < 0:
+            if pose_only:
+                t, r = np.zeros(3), np.eye(3)
+            R[k], p[k] = r, t
+        else:
+            R[k] = R[j.parent] @ r
+            p[k] = p[j.parent] + R[j.parent] @ t
+    return p
+
+
+def varying_position_channels(bvh: Bvh) -> list:
+    """(joint name, channel name) of every non-root position channel that is not constant."""
+    out = []
+    for j in bvh.joints:
+        if j.parent < 0:
+            continue
+        for c, name in enumerate(j.channels):
+            col = bvh.values[:, j.first + c]
+            if name.endswith("position") and col.size and np.any(col != col[0]):
+                out.append((j.name, name))
+    return out
+
+
+if __name__ == "__main__":
+    args = [a for a in sys.argv[1:] if a != "--global"]
+    b = parse(args[0])
+    f = int(args[1]) if len(args) > 1 else 0
+    P = positions(b, f, pose_only="--global" not in sys.argv)
+    for j, x in zip(b.joints, P):
+        print(f"{j.name:24s} {x[0]: .9f} {x[1]: .9f} {x[2]: .9f}")
