@@ -339,6 +339,37 @@ BvhMotion read_bvh(const std::string& path) {
   return parse_bvh(text, path);
 }
 
+namespace {
+
+// Among the ZXY Euler angles of R = Rz(a)·Rx(b)·Ry(c), the triple nearest `prev` (degrees):
+// both Euler branches, (a, b, c) and (a + 180, 180 - b, c + 180), the first and last
+// angles unwrapped by multiples of 360 towards `prev`, the middle one kept in
+// [-180, 180]. Returns degrees.
+Eigen::Vector3d nearest_zxy(const Eigen::Matrix3d& R, const Eigen::Vector3d* prev) {
+  // Eigen's decomposition (robust at gimbal lock) gives R = Rz(a)·Rx(b)·Ry(c) with a in [0, 180].
+  const Eigen::Vector3d e = R.eulerAngles(2, 0, 1) * kRadToDeg;
+  auto wrap180 = [](double x) { return x > 180 ? x - 360 : (x < -180 ? x + 360 : x); };
+  const Eigen::Vector3d other(e[0] - 180, wrap180(180 - e[1]), wrap180(e[2] + 180));
+  // Without a previous frame: the branch with the middle angle in [-90, 90].
+  const Eigen::Vector3d p = std::abs(e[1]) <= 90 ? e : other;
+  if (!prev) return p;
+  auto toward = [](double x, double target) { return x + 360.0 * std::round((target - x) / 360.0); };
+  Eigen::Vector3d best = p;
+  double best_d = INFINITY;
+  const Eigen::Vector3d branches[2] = {e, other};
+  for (const Eigen::Vector3d& q : branches) {
+    const Eigen::Vector3d u(toward(q[0], (*prev)[0]), q[1], toward(q[2], (*prev)[2]));
+    const double d = (u - *prev).cwiseAbs().sum();
+    if (d < best_d) {
+      best_d = d;
+      best = u;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
 BvhMotion to_bvh(const Motion& motion, const Skeleton& skeleton) {
   if (motion.dofs() != skeleton.dofs)
     throw InputError(motion.source, 0, "motion has " + std::to_string(motion.dofs()) + " dofs, the skeleton " +
@@ -355,29 +386,51 @@ BvhMotion to_bvh(const Motion& motion, const Skeleton& skeleton) {
   root.name = "root";
   root.channels = {C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation};
   bvh.joints.push_back(root);
-  std::vector<int> joint_of(nb, -1);
   std::vector<int> children(nb, 0);
   for (const Bone& b : skeleton.bones)
     if (b.parent >= 0) ++children[b.parent];
-  // skeleton.order is depth-first (parents first), which is the nesting BVH needs.
+  // A bone's own frame is a BVH joint's frame (its world rotation R_b = R_parent·C·M·C⁻¹
+  // is that joint's global rotation): frame_joint[b], with b's END at end_offset[b] in it.
+  // A bone without dofs turns nothing (C·I·C⁻¹ = I), so it shares its parent's frame: it
+  // needs no JOINT of its own when its start point is a joint already (a child of the
+  // root, or a sibling with a joint of its own starts there too) and it has children to
+  // carry its end point. Then its children hang from the parent's joint with the offsets
+  // added, which leaves every position where it was. Other bones without dofs (leaves,
+  // only children) keep a JOINT with no channels.
+  std::vector<int> frame_joint(nb, -1);
+  std::vector<Eigen::Vector3d> end_offset(nb, Eigen::Vector3d::Zero());
+  std::vector<int> joint_of(nb, -1);  // the bone's own JOINT, -1 where folded
   for (int b : skeleton.order) {
     const Bone& bone = skeleton.bones[b];
+    const int pj = bone.parent < 0 ? 0 : frame_joint[bone.parent];
+    const Eigen::Vector3d start = bone.parent < 0 ? Eigen::Vector3d::Zero() : end_offset[bone.parent];
+    bool fold = false;
+    if (bone.dofs.empty() && children[b] > 0) {
+      fold = bone.parent < 0;
+      for (int s = 0; s < nb && !fold; ++s)
+        if (s != b && skeleton.bones[s].parent == bone.parent && bone.parent >= 0 &&
+            (!skeleton.bones[s].dofs.empty() || children[s] == 0))
+          fold = true;
+    }
+    if (fold) {
+      frame_joint[b] = pj;
+      end_offset[b] = start + bone.length * bone.direction;
+      continue;
+    }
     BvhJoint j;
     j.name = bone.name;
-    j.parent = bone.parent < 0 ? 0 : joint_of[bone.parent];
-    if (bone.parent >= 0) {
-      const Bone& pb = skeleton.bones[bone.parent];
-      j.offset = pb.length * pb.direction;
-    }
-    j.channels = {C::Zrotation, C::Xrotation, C::Yrotation};
-    joint_of[b] = static_cast<int>(bvh.joints.size());
+    j.parent = pj;
+    j.offset = start;
+    if (!bone.dofs.empty()) j.channels = {C::Zrotation, C::Xrotation, C::Yrotation};
+    joint_of[b] = frame_joint[b] = static_cast<int>(bvh.joints.size());
+    end_offset[b] = bone.length * bone.direction;
     bvh.joints.push_back(j);
     if (children[b] == 0) {
       BvhJoint e;
       e.name = bone.name + "_end";
       e.parent = joint_of[b];
       e.end_site = true;
-      e.offset = bone.length * bone.direction;
+      e.offset = end_offset[b];
       bvh.joints.push_back(e);
     }
   }
@@ -389,10 +442,13 @@ BvhMotion to_bvh(const Motion& motion, const Skeleton& skeleton) {
   bvh.channels = nc;
   bvh.values.resize(motion.frames(), nc);
 
-  // ZXY Euler angles (degrees) of R = Rz(a)·Rx(b)·Ry(c), as the channels list them.
-  auto zxy = [](const Eigen::Matrix3d& R, double* out) {
-    const Eigen::Vector3d a = R.eulerAngles(2, 0, 1);
-    for (int k = 0; k < 3; ++k) out[k] = a[k] * kRadToDeg;
+  // ZXY Euler angles (degrees) of each joint's local rotation, each frame's nearest to
+  // the previous frame's, so that the curves are continuous (no 360° wraps or branch
+  // flips between frames).
+  std::vector<Eigen::Vector3d> prev(nb + 1);
+  auto put = [&](int slot, const Eigen::Matrix3d& R, double* out, bool first) {
+    prev[slot] = nearest_zxy(R, first ? nullptr : &prev[slot]);
+    for (int k = 0; k < 3; ++k) out[k] = prev[slot][k];
   };
   for (int f = 0; f < motion.frames(); ++f) {
     double* row = bvh.values.data() + static_cast<Eigen::Index>(f) * nc;
@@ -400,11 +456,12 @@ BvhMotion to_bvh(const Motion& motion, const Skeleton& skeleton) {
     for (int k = 0; k < 3; ++k) row[k] = has_root ? motion.root(f, k) : 0.0;
     for (int c : skeleton.root.order)
       if (c >= 3 && has_root) M = axis_rotation(static_cast<Axis>(c - 3), motion.root(f, c)) * M;
-    zxy(skeleton.root.C * M * skeleton.root.C.transpose(), row + 3);
+    put(nb, skeleton.root.C * M * skeleton.root.C.transpose(), row + 3, f == 0);
     for (int b = 0; b < nb; ++b) {
       const Bone& bone = skeleton.bones[b];
+      if (joint_of[b] < 0 || bone.dofs.empty()) continue;
       const Eigen::Matrix3d Mb = euler_rotation(bone.dofs, motion.theta.row(f).data() + bone.dof_offset);
-      zxy(bone.C * Mb * bone.C.transpose(), row + bvh.joints[joint_of[b]].channel_offset);
+      put(b, bone.C * Mb * bone.C.transpose(), row + bvh.joints[joint_of[b]].channel_offset, f == 0);
     }
   }
   return bvh;

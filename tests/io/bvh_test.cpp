@@ -2,6 +2,8 @@
 // and ASF+AMC -> BVH -> text -> read_bvh against a reference ASF FK.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <numbers>
 
@@ -122,11 +124,74 @@ TEST(Bvh, FromCmuTrialMatchesReferenceFk) {
   const Motion m = read_amc(dir + "/subjects/16/16_35.amc.gz", sk);
   const BvhMotion b = to_bvh(m, sk);
   // One JOINT per bone, one End Site per leaf (CMU: 30 bones, 5 leaves... fingers, thumbs, toes, head).
+  // Bones without dofs turn nothing: lhipjoint and rhipjoint (children of the root)
+  // get no JOINT of their own, their children hang from the root.
   int ends = 0;
   for (const BvhJoint& j : b.joints) ends += j.end_site;
-  EXPECT_EQ(b.num_joints(), 1 + 30 + ends);
+  EXPECT_EQ(b.num_joints(), 1 + 28 + ends);
   EXPECT_EQ(ends, 7);  // ltoes rtoes head lfingers lthumb rfingers rthumb
+  for (const BvhJoint& j : b.joints) {
+    EXPECT_NE(j.name, "lhipjoint");
+    if (j.name == "lfemur") {
+      EXPECT_EQ(j.parent, 0);
+      EXPECT_EQ(j.offset, sk.bones[sk.find_bone("lhipjoint")].length * sk.bones[sk.find_bone("lhipjoint")].direction);
+    }
+    if (!j.end_site && j.parent >= 0) {
+      EXPECT_EQ(j.channels.size(), 3u) << j.name;
+    }
+  }
   expect_same_joints(sk, m, "16_35");
+}
+
+// Frame-to-frame changes of more than 90° in any rotation channel (spins, branch flips).
+int big_jumps(const BvhMotion& b) {
+  int n = 0;
+  for (const BvhJoint& j : b.joints)
+    for (std::size_t k = 0; k < j.channels.size(); ++k) {
+      if (static_cast<int>(j.channels[k]) < 3) continue;
+      const int c = j.channel_offset + static_cast<int>(k);
+      for (int f = 1; f < b.frames(); ++f) n += std::abs(b.values(f, c) - b.values(f - 1, c)) > 90;
+    }
+  return n;
+}
+
+// A BVH written from CMU 01_01 is as smooth as CMU's own BVH conversion of that trial
+// (which has 2 jumps above 90°): each frame's angles are the Euler solution nearest the
+// previous frame's. Its joints, read back from the text, are still F(θ) in every frame.
+TEST(Bvh, FromCmuTrialIsSmoothAndExact) {
+  const std::string dir = find_data_dir();
+  const Skeleton sk = read_asf(dir + "/subjects/01/01.asf");
+  const Motion m = read_amc(dir + "/subjects/01/01_01.amc.gz", sk);
+  const BvhMotion direct = to_bvh(m, sk);
+  const int jumps = big_jumps(direct);
+  std::printf("01_01 as BVH: %d frame-to-frame rotation-channel jumps above 90 degrees\n", jumps);
+  EXPECT_LE(jumps, 2);
+  for (const BvhJoint& j : direct.joints) {  // the middle angle stays in range
+    if (j.channels.size() < 3) continue;
+    const int middle = j.channel_offset + static_cast<int>(j.channels.size()) - 2;
+    for (int f = 0; f < direct.frames(); ++f) ASSERT_LE(std::abs(direct.values(f, middle)), 180.0) << j.name;
+  }
+  const BvhMotion b = parse_bvh(format_bvh(direct), "01_01.bvh");
+  EXPECT_EQ(big_jumps(b), jumps);
+  ASSERT_EQ(b.frames(), m.frames());
+  double worst = 0;
+  for (int f = 0; f < m.frames(); ++f) {
+    const Eigen::MatrixXd P = test::ref_fk(sk, m, f);
+    const auto Q = b.positions(f);
+    const auto D = direct.positions(f);
+    double scale = 1;
+    for (Eigen::Index i = 0; i < P.size(); ++i) scale = std::max(scale, std::abs(P.data()[i]));
+    for (int j = 0; j < b.num_joints(); ++j) {
+      const BvhJoint& jt = b.joints[j];
+      int row = 0;  // the ASF joint this BVH joint sits on
+      if (jt.end_site) row = sk.find_bone(b.joints[jt.parent].name) + 1;
+      else if (j > 0) row = sk.bones[sk.find_bone(jt.name)].parent + 1;
+      worst = std::max(worst, (Q.row(j) - P.row(row)).norm() / scale);
+      ASSERT_LT((Q.row(j) - D.row(j)).norm(), 1e-9 * scale) << "frame " << f << " " << jt.name;
+    }
+  }
+  std::printf("01_01 as BVH, read back: largest |BVH joint - F(theta)| / scale %.3g\n", worst);
+  EXPECT_LT(worst, 1e-9);
 }
 
 TEST(Bvh, ToBvhNeedsTheSkeletonsDofs) {
