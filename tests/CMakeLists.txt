@@ -29,3 +29,21 @@ posegeo_test_suite(cli posegeo)
 if(TARGET cli_tests)
   add_dependencies(cli_tests posegeo_cli)
 endif()
+
+# Real BVH files (tests/data/bvh, sources in tests/data/README.md) through `posegeo fk`
+# against an independent numpy evaluation (tests/python/bvh_reference.py).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME bvh_files
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bvh_files PROPERTIES
+    ENVIRONMENT "POSEGEO_CLI=$<TARGET_FILE:posegeo_cli>;PYTHONDONTWRITEBYTECODE=1" TIMEOUT 600)
+endif()
+
+# The installed tree: examples/cpp built against it (CMake package and pkg-config) and
+# the installed Python module (cmake/install_test.cmake). Needs the whole build.
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DCXX=${CMAKE_CXX_COMPILER} "-DGENERATOR=${CMAKE_GENERATOR}" -DPYTHON=/usr/bin/python3
+                 -DWANT_PYTHON=${POSEGEO_PYTHON} -P ${PROJECT_SOURCE_DIR}/cmake/install_test.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
