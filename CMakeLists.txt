@@ -24,6 +24,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(spectra QUIET)
+include(GNUInstallDirs)
 
 # Flags shared by every posegeo target (not by the dependencies).
 add_library(posegeo_flags INTERFACE)
@@ -49,8 +50,9 @@ function(posegeo_layer name)
     set(L_SOURCES ${PROJECT_BINARY_DIR}/${name}_empty.cpp)
   endif()
   add_library(${name} STATIC ${L_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
-  target_link_libraries(${name} PUBLIC ${L_DEPS} PRIVATE posegeo_flags)
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${name} PUBLIC ${L_DEPS} PRIVATE $<BUILD_INTERFACE:posegeo_flags>)
 endfunction()
 
 file(GLOB POSEGEO_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/io/*.cpp)
@@ -77,7 +79,7 @@ endif()
 file(GLOB POSEGEO_EXP_SOURCES CONFIGURE_DEPENDS experiments/*.cpp)
 if(POSEGEO_EXP_SOURCES)
   posegeo_layer(posegeo_experiments SOURCES ${POSEGEO_EXP_SOURCES}
-                DEPS posegeo_measures posegeo_learn nlohmann_json::nlohmann_json)
+                DEPS posegeo_measures posegeo_learn $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
   target_compile_definitions(posegeo_experiments PRIVATE
     POSEGEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
@@ -94,6 +96,8 @@ add_executable(posegeo_cli ${POSEGEO_APP_SOURCES})
 set_target_properties(posegeo_cli PROPERTIES OUTPUT_NAME posegeo
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(posegeo_cli PRIVATE posegeo CLI11::CLI11 nlohmann_json::nlohmann_json posegeo_flags)
+
+include(cmake/install.cmake)
 
 if(POSEGEO_TESTS)
   enable_testing()

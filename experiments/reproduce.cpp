@@ -13,7 +13,7 @@
 
 namespace posegeo {
 
-nlohmann::json reproduce(const ReproduceOptions& options) {
+std::string reproduce(const ReproduceOptions& options) {
   namespace fs = std::filesystem;
   using experiments::Context;
   using experiments::DataSet;
@@ -179,12 +179,13 @@ nlohmann::json reproduce(const ReproduceOptions& options) {
   results["seconds"] = experiments::seconds_since(start);
 
   write_file_atomic(out + "/report.md", experiments::format_report(results));
-  write_file_atomic(out + "/results.json", results.dump(2) + "\n");
+  std::string text = results.dump(2) + "\n";
+  write_file_atomic(out + "/results.json", text);
   std::ostringstream line;
   line.precision(3);
   line << "wrote " << out << "/results.json and report.md in " << results["seconds"].get<double>() << " s";
   ctx.say(line.str());
-  return results;
+  return text;
 }
 
 }  // namespace posegeo

@@ -62,14 +62,23 @@ add_dependencies(_posegeo posegeo_python_files)
 
 # Installation. `pip install .` (scikit-build-core, SKBUILD set) takes the
 # Python files from python/posegeo (pyproject's wheel.packages) and the module
-# from here. A plain `cmake --install` installs the package only when asked to,
-# with -DPOSEGEO_PYTHON_INSTALL_DIR=<site-packages>.
-set(POSEGEO_PYTHON_INSTALL_DIR "" CACHE PATH "Where `cmake --install` puts the posegeo package (empty: nowhere)")
+# from here. A plain `cmake --install --prefix P` puts the package in P/<dir>, <dir>
+# relative to the prefix: Debian's layout (lib/python3/dist-packages, which
+# /usr/bin/python3 reads for the prefix /usr) where this is Debian, else
+# lib/pythonX.Y/site-packages. Set -DPOSEGEO_INSTALL_PYTHONDIR (relative or
+# absolute) to choose, or to "" for no Python package.
+if(EXISTS /usr/lib/python3/dist-packages)
+  set(_posegeo_py_default lib/python3/dist-packages)
+else()
+  set(_posegeo_py_default lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages)
+endif()
+set(POSEGEO_INSTALL_PYTHONDIR ${_posegeo_py_default} CACHE STRING
+    "Where `cmake --install` puts the posegeo package, relative to the prefix (empty: nowhere)")
 if(SKBUILD)
   install(TARGETS _posegeo LIBRARY DESTINATION posegeo COMPONENT python)
-elseif(POSEGEO_PYTHON_INSTALL_DIR)
-  install(TARGETS _posegeo LIBRARY DESTINATION ${POSEGEO_PYTHON_INSTALL_DIR}/posegeo COMPONENT python)
-  install(FILES ${POSEGEO_PY_FILES} DESTINATION ${POSEGEO_PYTHON_INSTALL_DIR}/posegeo COMPONENT python)
+elseif(POSEGEO_INSTALL_PYTHONDIR)
+  install(TARGETS _posegeo LIBRARY DESTINATION ${POSEGEO_INSTALL_PYTHONDIR}/posegeo COMPONENT python)
+  install(FILES ${POSEGEO_PY_FILES} DESTINATION ${POSEGEO_INSTALL_PYTHONDIR}/posegeo COMPONENT python)
 endif()
 
 if(POSEGEO_TESTS)

@@ -1,6 +1,7 @@
 // posegeo reproduce: the paper's experiments, results.json, report.md and figures.
 #include <chrono>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "common.hpp"
@@ -32,7 +33,7 @@ void run_reproduce(const ReproduceArgs& a) {
     std::cerr.flush();
   };
   o.progress("data " + o.data_dir + ", out " + o.out_dir + (o.quick ? " (quick)" : ""));
-  nlohmann::json results = reproduce(o);
+  const nlohmann::json results = nlohmann::json::parse(reproduce(o));
   if (a.json) {
     std::cout << results.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
     return;

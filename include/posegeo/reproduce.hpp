@@ -3,7 +3,6 @@
 // folder laid out like ../shared/data/cmu. Writes OUT/results.json, OUT/report.md
 // and OUT/figures/*.png.
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <string>
 
 namespace posegeo {
@@ -20,9 +19,10 @@ struct ReproduceOptions {
   std::function<void(const std::string&)> progress;
 };
 
-// Runs everything and returns what it wrote to results.json. Throws InputError for
+// Runs everything and returns the text it wrote to results.json (a JSON object; the
+// header stays free of a JSON library, parse it with the one you use). Throws InputError for
 // unreadable data and UsageError for bad options; an experiment that the data cannot
 // support is skipped with its reason in the results, not an error.
-nlohmann::json reproduce(const ReproduceOptions& options);
+std::string reproduce(const ReproduceOptions& options);
 
 }  // namespace posegeo

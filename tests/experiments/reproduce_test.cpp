@@ -4,6 +4,7 @@
 #include "posegeo/reproduce.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -62,7 +63,7 @@ class QuickRun : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     out_ = new std::string(temp_dir("quick"));
-    results_ = new json(reproduce(quick_options(find_data_dir(), *out_)));
+    results_ = new json(json::parse(reproduce(quick_options(find_data_dir(), *out_))));
   }
   static void TearDownTestSuite() {
     fs::remove_all(*out_);
@@ -197,7 +198,7 @@ TEST(Reproduce, SkipsWhatAReducedFolderCannotSupport) {
   ReproduceOptions o = quick_options(data, out1);
   o.figures = false;
   o.threads = 1;
-  const json a = reproduce(o);
+  const json a = json::parse(reproduce(o));
   EXPECT_EQ(a["data"]["trials"], 5);
   EXPECT_FALSE(a["ratio"].contains("skipped"));
   EXPECT_FALSE(a["mds_first_component"].contains("skipped"));
@@ -219,12 +220,12 @@ TEST(Reproduce, SkipsWhatAReducedFolderCannotSupport) {
   // Two threads: the same numbers.
   o.out_dir = out2;
   o.threads = 2;
-  const json b = reproduce(o);
+  const json b = json::parse(reproduce(o));
   EXPECT_EQ(without_timing(a).dump(), without_timing(b).dump());
 
   // Another seed: other pairs in the ratio experiment.
   o.seed = 7;
-  const json c = reproduce(o);
+  const json c = json::parse(reproduce(o));
   EXPECT_EQ(c["seed"], 7);
   EXPECT_NE(c["ratio"]["frame_pairs"], a["ratio"]["frame_pairs"]);
   for (const auto& d : {data, out1, out2}) fs::remove_all(d);
@@ -237,7 +238,7 @@ TEST(Reproduce, ReportsMissingPythonAndGoesOn) {
   const char* old = std::getenv("POSEGEO_PYTHON3");
   const std::string saved = old ? old : "";
   setenv("POSEGEO_PYTHON3", "/nonexistent/python3", 1);
-  const json r = reproduce(o);
+  const json r = json::parse(reproduce(o));
   if (old) setenv("POSEGEO_PYTHON3", saved.c_str(), 1);
   else unsetenv("POSEGEO_PYTHON3");
   EXPECT_EQ(r["figures"]["status"], "unavailable");

@@ -1,0 +1,74 @@
+# ctest `install_consumer`: installs the build into BUILD/install-test, then configures,
+# builds and runs examples/cpp against it with find_package(posegeo CONFIG), builds the
+# same program with pkg-config's flags, and imports the installed Python module.
+# cmake -DBUILD=<build dir> -DSOURCE=<source dir> -DCXX=<compiler> -DGENERATOR=<gen>
+#       -DPYTHON=<interpreter or empty> -DPYDIR=<python dir relative to the prefix> -P install_test.cmake
+set(prefix ${BUILD}/install-test)
+set(work ${BUILD}/install-test-consumer)
+file(REMOVE_RECURSE ${prefix} ${work})
+
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
+                  WORKING_DIRECTORY ${SOURCE})
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(out "${out}" PARENT_SCOPE)
+endfunction()
+
+run(${CMAKE_COMMAND} --install ${BUILD} --prefix ${prefix})
+foreach(f bin/posegeo include/posegeo/skeleton.hpp include/posegeo/reproduce.hpp)
+  if(NOT EXISTS ${prefix}/${f})
+    message(FATAL_ERROR "not installed: ${f}")
+  endif()
+endforeach()
+# Public headers are self-contained and need no JSON library.
+file(GLOB_RECURSE headers ${prefix}/include/posegeo/*.hpp)
+foreach(h ${headers})
+  file(STRINGS ${h} bad REGEX "#include [<\"](nlohmann|ceres|CLI)/")
+  if(bad)
+    message(FATAL_ERROR "${h} includes a private dependency: ${bad}")
+  endif()
+endforeach()
+
+# 1. CMake package.
+run(${CMAKE_COMMAND} -S ${SOURCE}/examples/cpp -B ${work}/cmake -G ${GENERATOR}
+    -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
+run(${CMAKE_COMMAND} --build ${work}/cmake)
+run(${work}/cmake/posegeo_example)
+set(cmake_out "${out}")
+foreach(want "joints 31, dofs 56" "F root" "distance geodesic-approx frame 0 to 120")
+  string(FIND "${cmake_out}" "${want}" at)
+  if(at LESS 0)
+    message(FATAL_ERROR "posegeo_example printed no '${want}':\n${cmake_out}")
+  endif()
+endforeach()
+
+# 2. pkg-config, the same program.
+find_program(PKG_CONFIG pkg-config)
+if(PKG_CONFIG)
+  file(GLOB pcdir ${prefix}/lib*/pkgconfig ${prefix}/lib/*/pkgconfig)
+  set(ENV{PKG_CONFIG_PATH} "${pcdir}")
+  run(${PKG_CONFIG} --cflags --libs posegeo)
+  string(STRIP "${out}" flags)
+  separate_arguments(flags UNIX_COMMAND "${flags}")
+  file(MAKE_DIRECTORY ${work}/pc)
+  run(${CXX} -std=c++20 -O2 ${SOURCE}/examples/cpp/main.cpp -o ${work}/pc/posegeo_example ${flags})
+  run(${work}/pc/posegeo_example)
+  if(NOT out STREQUAL cmake_out)
+    message(FATAL_ERROR "the pkg-config build prints other numbers:\n${out}")
+  endif()
+endif()
+
+# 3. Python: the package where the prefix's layout puts it (python/CMakeLists.txt).
+if(WANT_PYTHON)
+  file(GLOB pkg LIST_DIRECTORIES true ${prefix}/lib/python*/*-packages/posegeo)
+  if(NOT pkg)
+    message(FATAL_ERROR "no Python package installed under ${prefix}/lib/python*/")
+  endif()
+  list(GET pkg 0 pkg)
+  get_filename_component(pypath ${pkg} DIRECTORY)
+  set(ENV{PYTHONPATH} ${pypath})
+  run(${PYTHON} -c "import posegeo, sys; assert posegeo.__file__.startswith(sys.argv[1]), posegeo.__file__; print(posegeo.metrics)" ${pypath})
+endif()
+message(STATUS "installed tree in ${prefix} works: CMake package, pkg-config, Python")
