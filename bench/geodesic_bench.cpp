@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "posegeo/data_path.hpp"
+#include "bench_data.hpp"
 #include "posegeo/geodesic.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
@@ -30,12 +30,7 @@ struct Walk {
 const Walk* walk() {
   static const Walk* w = [] () -> const Walk* {
     try {
-      std::string dir;
-      try {
-        dir = find_data_dir();
-      } catch (const std::exception&) {
-        dir = find_data_dir(std::string(POSEGEO_SOURCE_DIR) + "/../shared/data/cmu");
-      }
+      const std::string dir = bench::data_dir();
       auto* x = new Walk;
       x->skeleton = read_asf(dir + "/subjects/16/16.asf");
       x->motion = read_amc(dir + "/subjects/16/16_15.amc.gz", x->skeleton);

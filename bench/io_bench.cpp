@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "posegeo/data_path.hpp"
+#include "bench_data.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/bvh.hpp"
@@ -17,13 +17,7 @@ namespace {
 
 using namespace posegeo;
 
-std::string data_dir() {
-  try {
-    return find_data_dir();
-  } catch (const std::exception&) {
-    return find_data_dir(std::string(POSEGEO_SOURCE_DIR) + "/../shared/data/cmu");
-  }
-}
+std::string data_dir() { return bench::data_dir(); }
 
 struct Trial {
   std::string amc, asf;

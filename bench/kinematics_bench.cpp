@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "../src/kinematics/sincos.hpp"
-#include "posegeo/data_path.hpp"
+#include "bench_data.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/kinematics.hpp"
@@ -25,7 +25,7 @@ struct Data {
 const Data& data() {
   static const Data d = [] {
     Data d;
-    const std::string dir = find_data_dir();
+    const std::string dir = bench::data_dir();
     d.skeleton = read_asf(dir + "/subjects/16/16.asf");
     const Motion m = read_amc(dir + "/subjects/16/16_35.amc.gz", d.skeleton);
     std::mt19937_64 rng(1);

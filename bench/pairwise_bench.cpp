@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "../src/measures/line_kernel.hpp"
-#include "posegeo/data_path.hpp"
+#include "bench_data.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/measures.hpp"
@@ -31,7 +31,7 @@ using posegeo::Metric;
 using posegeo::RowMatrixXd;
 
 const posegeo::Skeleton& skeleton() {
-  static const posegeo::Skeleton s = posegeo::read_asf(posegeo::find_data_dir() + "/subjects/16/16.asf");
+  static const posegeo::Skeleton s = posegeo::read_asf(posegeo::bench::data_dir() + "/subjects/16/16.asf");
   return s;
 }
 
@@ -51,7 +51,7 @@ RowMatrixXd walking(int n, int step) {
   for (int pass = 0; row < n; ++pass)
     for (const std::string& trial : trials) {
       const posegeo::Motion m =
-          posegeo::read_amc(posegeo::find_data_dir() + "/subjects/16/" + trial + ".amc.gz", skeleton());
+          posegeo::read_amc(posegeo::bench::data_dir() + "/subjects/16/" + trial + ".amc.gz", skeleton());
       for (int f = pass; f < m.frames() && row < n; f += step) out.row(row++) = m.theta.row(f);
       if (row == n) break;
     }
