@@ -74,17 +74,19 @@ if(spectra_FOUND)
   target_compile_definitions(posegeo_learn PUBLIC POSEGEO_HAVE_SPECTRA=1)
 endif()
 
+include(viewer/viewer.cmake)  # posegeo_view: the browser viewer's page and scene data
+
 file(GLOB POSEGEO_EXP_SOURCES CONFIGURE_DEPENDS experiments/*.cpp)
 if(POSEGEO_EXP_SOURCES)
   posegeo_layer(posegeo_experiments SOURCES ${POSEGEO_EXP_SOURCES}
-                DEPS posegeo_measures posegeo_learn nlohmann_json::nlohmann_json)
+                DEPS posegeo_measures posegeo_learn posegeo_view nlohmann_json::nlohmann_json)
   target_compile_definitions(posegeo_experiments PRIVATE
     POSEGEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # Everything, for the CLI, the Python module and the tests.
 add_library(posegeo INTERFACE)
-target_link_libraries(posegeo INTERFACE posegeo_measures posegeo_learn)
+target_link_libraries(posegeo INTERFACE posegeo_measures posegeo_learn posegeo_view)
 if(TARGET posegeo_experiments)
   target_link_libraries(posegeo INTERFACE posegeo_experiments)
 endif()

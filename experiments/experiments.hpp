@@ -32,6 +32,10 @@ nlohmann::json run_seed_sensitivity(Context& ctx, int seeds);
 // Fig. 1b: Euclidean mean of joint positions vs the intrinsic mean of a jumping-jacks trial.
 nlohmann::json run_mean_pose(Context& ctx);
 
+// OUT/viewer.html: the §3.1 pairs and §3.2 embeddings in the browser viewer (issue 14);
+// {"page": "viewer.html", "scenes": [...]} or {"skipped": reason}.
+nlohmann::json write_viewer_page(Context& ctx, const nlohmann::json& results, const std::string& out_dir);
+
 // report.md from the results.
 std::string format_report(const nlohmann::json& results);
 

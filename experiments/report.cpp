@@ -151,6 +151,10 @@ std::string format_report(const json& R) {
         "separate persons; experiments within one trial (1, 2c, 5) use that trial's own skeleton.\n\n";
   if (!data.value("warnings", json::array()).empty())
     md << "Data warnings: " << list(data["warnings"]) << "\n\n";
+  if (R.contains("viewer") && R["viewer"].contains("page"))
+    md << "To look at the poses: [viewer.html](viewer.html) (open it in a browser, offline) shows the §3.1 "
+          "pairs with the smallest, median and largest ratio (straight line and geodesic side by side) and the "
+          "two persons' MDS embeddings of §3.2 (hover a point to see its pose).\n\n";
 
   // 1 ---------------------------------------------------------------------------------------------
   md << "## 1. Quality of the straight-line approximation (paper §3.1, fig. 3)\n\n";

@@ -175,6 +175,7 @@ nlohmann::json reproduce(const ReproduceOptions& options) {
   } else {
     results["figures"] = {{"status", "disabled"}, {"files", nlohmann::json::array()}};
   }
+  results["viewer"] = experiments::write_viewer_page(ctx, results, out);
   results["timing"] = timing;
   results["seconds"] = experiments::seconds_since(start);
 

@@ -12,5 +12,6 @@ void add_distance(CLI::App& app);
 void add_geodesic(CLI::App& app);
 void add_matrix(CLI::App& app);
 void add_reproduce(CLI::App& app);
+void add_view(CLI::App& app);
 
 }  // namespace posegeo::cli

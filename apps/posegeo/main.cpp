@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   posegeo::cli::add_geodesic(app);
   posegeo::cli::add_matrix(app);
   posegeo::cli::add_reproduce(app);
+  posegeo::cli::add_view(app);
   try {
     app.parse(argc, argv);
     std::cout.flush();

@@ -1,0 +1,281 @@
+// posegeo view: one self-contained HTML page (three.js bundled from viewer/) showing motions,
+// the line and the geodesic between two poses, an MDS embedding, or knn neighbours.
+// This file only gathers the data (include/posegeo/view.hpp); the page's code is viewer/src.
+#include <filesystem>
+#include <iostream>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "posegeo/error.hpp"
+#include "posegeo/io/bvh.hpp"
+#include "posegeo/kinematics.hpp"
+#include "posegeo/pose_ref.hpp"
+#include "posegeo/view.hpp"
+
+namespace posegeo::cli {
+
+namespace {
+
+struct ViewArgs {
+  std::string asf, out, metric = "geodesic-approx", knn, show, title;
+  std::vector<std::string> inputs, queries;
+  double source_fps = 120, fps = 0;
+  int segments = 10, stride = 0, threads = 0, max_queries = 50;
+  bool limits = false, pose_only = false, json = false;
+};
+
+// The ONE place the viewer loads motions (to switch to the library's loading path when the
+// core model learns BVH): a motion's drawing skeleton and global joint positions of every
+// `step`-th frame. AMC through MotionSet; BVH, for now, through BvhMotion.
+struct Loaded {
+  view::Json skeleton;
+  RowMatrixXd positions;
+  double fps = 120;
+};
+Loaded load_positions(MotionSet& set, const std::string& path, int step, bool pose_only) {
+  Loaded l;
+  if (is_bvh(path)) {
+    BvhMotion bvh = read_bvh(path);
+    if (pose_only && !bvh.joints.empty()) {
+      const auto& root = bvh.joints[0];
+      for (std::size_t c = 0; c < root.channels.size(); ++c) bvh.values.col(root.channel_offset + c).setZero();
+    }
+    l.skeleton = view::skeleton_json(bvh);
+    l.fps = bvh.fps() / step;
+    const int n = (bvh.frames() + step - 1) / step;
+    l.positions.resize(n, 3 * bvh.num_joints());
+    for (int i = 0; i < n; ++i) {
+      auto p = bvh.positions(i * step);
+      l.positions.row(i) = Eigen::Map<const Eigen::RowVectorXd>(p.data(), p.size());
+    }
+    return l;
+  }
+  const Skeleton& s = set.skeleton(path);
+  const Motion& m = set.motion(path);
+  l.skeleton = view::skeleton_json(s);
+  l.fps = m.fps / step;
+  const int n = (m.frames() + step - 1) / step;
+  l.positions.resize(n, 3 * s.joints());
+  for (int i = 0; i < n; ++i) {
+    const Eigen::VectorXd theta = m.theta.row(i * step).transpose();
+    l.positions.row(i) = (pose_only ? forward_kinematics(s, theta)
+                                    : forward_kinematics_global(s, theta, m.root.row(i * step).transpose()))
+                             .transpose();
+  }
+  return l;
+}
+
+std::string base_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+
+void check_out(const ViewArgs& a) {
+  if (a.out.size() < 5 || (a.out.compare(a.out.size() - 5, 5, ".html") != 0 && a.out.compare(a.out.size() - 4, 4, ".htm") != 0))
+    throw UsageError("--out " + a.out + ": expected a .html path");
+  if (!view::page_available()) throw UsageError("view: " + view::page_missing_message());
+  check_output_path(a.out);
+}
+
+int step_of(const ViewArgs& a, double source_fps) {
+  if (a.fps > 0 && a.stride > 0) throw UsageError("give --fps or --stride, not both");
+  return a.stride > 0 ? a.stride : a.fps > 0 ? fps_step(source_fps, a.fps) : 1;
+}
+
+void finish(const ViewArgs& a, view::Json data, view::Json summary) {
+  if (!a.title.empty()) data["title"] = a.title;
+  view::write_page(a.out, data);
+  summary["out"] = a.out;
+  summary["bytes"] = static_cast<long>(std::filesystem::file_size(a.out));
+  if (a.json) {
+    print_json(summary);
+    return;
+  }
+  std::cout << "wrote the " << summary["scene"].get<std::string>() << " scene to " << a.out
+            << " (open it in a browser; #frame=K shows frame K)\n";
+}
+
+void run_motion(const ViewArgs& a) {
+  check_out(a);
+  MotionSet set(a.asf, a.source_fps);
+  std::vector<view::Actor> actors;
+  long frames = 0;
+  for (const auto& path : a.inputs) {
+    const int step = a.stride > 0 ? a.stride : 1;
+    if (a.fps > 0) throw UsageError("view motion: use --stride K to thin the frames");
+    Loaded l = load_positions(set, path, step, a.pose_only);
+    frames += l.positions.rows();
+    actors.push_back({base_name(path), l.fps, std::move(l.skeleton), std::move(l.positions)});
+  }
+  finish(a, view::motion_scene(actors), {{"scene", "motion"}, {"motions", a.inputs.size()}, {"frames", frames}});
+}
+
+void run_between(const ViewArgs& a) {
+  check_out(a);
+  if (a.inputs.size() != 2) throw UsageError("view between: expected two poses, FILE@INDEX FILE@INDEX");
+  MotionSet set(a.asf, a.source_fps);
+  const Skeleton& s = set.skeleton(parse_pose_ref(a.inputs[0]).file);
+  const Eigen::VectorXd p = set.pose(a.inputs[0]), q = set.pose(a.inputs[1]);
+  view::BetweenOptions o;
+  o.segments = a.segments;
+  o.limits = a.limits;
+  view::Json data = view::between_scene(s, p, q, base_name(a.inputs[0]), base_name(a.inputs[1]), o);
+  const auto& L = data["lengths"];
+  finish(a, data, {{"scene", "between"}, {"segments", a.segments}, {"length_line", L["line"]},
+                   {"length_geodesic", L["geodesic"]}, {"ratio", L["ratio"]}, {"bound", L["bound"]}});
+}
+
+void run_embedding(const ViewArgs& a) {
+  check_out(a);
+  MotionSet set(a.asf, a.source_fps);
+  const Skeleton& s = set.skeleton(a.inputs.front());
+  std::vector<view::EmbeddingGroup> groups;
+  long n = 0;
+  for (const auto& path : a.inputs) {
+    const Motion& m = set.motion(path);
+    view::EmbeddingGroup g;
+    g.label = base_name(path);
+    const std::vector<int> idx = select_frames(m.frames(), 0, m.frames(), step_of(a, m.fps));
+    g.thetas.resize(static_cast<long>(idx.size()), s.dofs);
+    for (std::size_t i = 0; i < idx.size(); ++i) {
+      g.thetas.row(static_cast<long>(i)) = m.theta.row(idx[i]);
+      g.frames.push_back(idx[i]);
+    }
+    n += g.thetas.rows();
+    groups.push_back(std::move(g));
+  }
+  view::EmbeddingOptions o;
+  o.metric = parse_metric(a.metric);
+  o.segments = a.segments;
+  o.threads = resolve_threads(a.threads);
+  view::Json data = view::embedding_scene(s, groups, o);
+  finish(a, data, {{"scene", "embedding"}, {"metric", a.metric}, {"points", n},
+                   {"first_component_share", data["first_component_share"]}});
+}
+
+std::vector<long> parse_show(const std::string& text, long count, int max_queries) {
+  std::vector<long> out;
+  if (text.empty()) {
+    for (long i = 0; i < std::min<long>(count, max_queries); ++i) out.push_back(i);
+    return out;
+  }
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    std::size_t comma = text.find(',', pos);
+    if (comma == std::string::npos) comma = text.size();
+    const std::string item = text.substr(pos, comma - pos);
+    std::size_t used = 0;
+    long v = -1;
+    try {
+      v = std::stol(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size() || v < 0)
+      throw UsageError("--show: '" + item + "' is not a query number (expected e.g. 0,5,9)");
+    if (v >= count)
+      throw UsageError("--show: query " + item + " is past the last query (" + std::to_string(count) + " queries)");
+    out.push_back(v);
+    pos = comma + 1;
+  }
+  return out;
+}
+
+void run_neighbours(const ViewArgs& a) {
+  check_out(a);
+  const view::KnnFiles k = view::read_knn(a.knn);
+  if (k.rows.empty()) throw InputError(a.knn + ".rows.tsv", 0, "no database rows");
+  const long q = k.indices.rows();
+  if (!a.queries.empty() && static_cast<long>(a.queries.size()) != q)
+    throw UsageError("view neighbours: " + std::to_string(a.queries.size()) + " --query poses given, but " + a.knn +
+                     ".indices.npy has " + std::to_string(q) + " queries");
+  if (a.queries.empty() && q > static_cast<long>(k.rows.size()))
+    throw InputError(a.knn + ".indices.npy", 0,
+                     std::to_string(q) + " queries but " + std::to_string(k.rows.size()) +
+                         " database rows: give the queries' poses with --query");
+  MotionSet set(a.asf, a.source_fps);
+  const Skeleton& s = set.skeleton(k.rows.front().file);
+  auto pose_of = [&](const std::string& file, long index) {
+    return set.pose(file + "@" + std::to_string(index));
+  };
+  std::vector<view::NeighbourQuery> queries;
+  for (long qi : parse_show(a.show, q, a.max_queries)) {
+    view::NeighbourQuery nq;
+    if (a.queries.empty()) {
+      const auto& r = k.rows[static_cast<std::size_t>(qi)];
+      nq.label = "row " + std::to_string(qi) + ": " + base_name(r.file) + " @ " + std::to_string(r.index);
+      nq.theta = pose_of(r.file, r.index);
+    } else {
+      nq.label = base_name(a.queries[static_cast<std::size_t>(qi)]);
+      nq.theta = set.pose(a.queries[static_cast<std::size_t>(qi)]);
+    }
+    for (long j = 0; j < k.indices.cols(); ++j) {
+      const long row = static_cast<long>(k.indices(qi, j));
+      const auto& r = k.rows[static_cast<std::size_t>(row)];
+      nq.neighbours.push_back({row, r.file, r.index, k.distances(qi, j), pose_of(r.file, r.index)});
+    }
+    queries.push_back(std::move(nq));
+  }
+  view::Json data = view::neighbours_scene(s, queries, a.metric, a.knn);
+  finish(a, data, {{"scene", "neighbours"}, {"queries", queries.size()}, {"k", k.indices.cols()}});
+}
+
+CLI::App* common(CLI::App* cmd, const std::shared_ptr<ViewArgs>& a) {
+  cmd->add_option("--asf", a->asf, "Reference ASF skeleton (default: the .asf beside the first motion)");
+  cmd->add_option("--out", a->out, "Output page (.html), self-contained")->required();
+  cmd->add_option("--source-fps", a->source_fps, "Frame rate of AMC files (default 120)");
+  cmd->add_option("--title", a->title, "Title shown at the top of the page");
+  cmd->add_flag("--json", a->json, "Print one JSON object");
+  return cmd;
+}
+
+}  // namespace
+
+void add_view(CLI::App& app) {
+  auto* view = app.add_subcommand("view", "Write a self-contained HTML viewer (three.js) of motions, geodesics, "
+                                          "embeddings or neighbours");
+  view->require_subcommand(1);
+  {
+    auto a = std::make_shared<ViewArgs>();
+    auto* cmd = common(view->add_subcommand("motion", "Motions as animated skeletons"), a);
+    cmd->add_option("motions", a->inputs, "Motion files (.amc, .amc.gz with an ASF; .bvh)")->required();
+    cmd->add_option("--stride", a->stride, "Keep every K-th frame")->check(CLI::PositiveNumber);
+    cmd->add_flag("--pose-only", a->pose_only, "Root at the origin, unrotated (default: global, as fk --global)");
+    cmd->callback([a] { run_motion(*a); });
+  }
+  {
+    auto a = std::make_shared<ViewArgs>();
+    auto* cmd = common(view->add_subcommand("between", "The straight line in angles and the geodesic between two poses"), a);
+    cmd->add_option("poses", a->inputs, "Two poses, FILE@INDEX FILE@INDEX")->required()->expected(2);
+    add_segments_option(cmd, a->segments);
+    cmd->add_flag("--limits", a->limits, "Keep the geodesic inside the ASF joint limits");
+    cmd->callback([a] { run_between(*a); });
+  }
+  {
+    auto a = std::make_shared<ViewArgs>();
+    auto* cmd = common(view->add_subcommand("embedding", "2-D classical MDS of frames under a measure"), a);
+    cmd->add_option("motions", a->inputs, "Motion files (.amc, .amc.gz)")->required();
+    cmd->add_option("--metric", a->metric, "angle, position, spheres, geodesic-approx (default) or geodesic");
+    add_segments_option(cmd, a->segments);
+    cmd->add_option("--fps", a->fps, "Keep frames at this rate (source rate / F); default 12 unless --stride")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--stride", a->stride, "Keep every K-th frame")->check(CLI::PositiveNumber);
+    add_threads_option(cmd, a->threads);
+    cmd->callback([a] {
+      if (a->fps == 0 && a->stride == 0) a->fps = 12;
+      run_embedding(*a);
+    });
+  }
+  {
+    auto a = std::make_shared<ViewArgs>();
+    a->metric.clear();
+    auto* cmd = common(view->add_subcommand("neighbours", "Queries and their k nearest frames, from `posegeo knn` files"), a);
+    cmd->add_option("--knn", a->knn, "PREFIX of knn's PREFIX.indices.npy, PREFIX.distances.npy, PREFIX.rows.tsv")
+        ->required();
+    cmd->add_option("--query", a->queries, "The query poses knn was given (default: the database rows)");
+    cmd->add_option("--show", a->show, "Comma list of query numbers to show (default: the first --max-queries)");
+    cmd->add_option("--max-queries", a->max_queries, "At most this many queries by default (50)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--metric", a->metric, "The measure knn used (a label for the page)");
+    cmd->callback([a] { run_neighbours(*a); });
+  }
+}
+
+}  // namespace posegeo::cli

@@ -1,0 +1,119 @@
+#pragma once
+// The browser viewer (`posegeo view`, issue 14): builds a scene's data from loaded skeletons
+// and motions, and writes it into the self-contained page bundled from viewer/ at build time.
+// C++ writes only data; the page's code is viewer/src (see viewer/README.md for the JSON).
+#include <Eigen/Core>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "posegeo/measures.hpp"
+#include "posegeo/motion.hpp"
+#include "posegeo/skeleton.hpp"
+
+namespace posegeo {
+struct BvhMotion;
+}
+
+namespace posegeo::view {
+
+using Json = nlohmann::ordered_json;
+
+// True when the build bundled the page (npm was there); otherwise render_page throws.
+bool page_available();
+// What to do when it is not.
+std::string page_missing_message();
+
+// The drawing model of a skeleton: {"joints": names, "parents": joint index of each joint's
+// parent (-1 for the root)}. ASF: joint j > 0 is the end of bone j−1, its parent joint is
+// bones[j-1].parent + 1. BVH: the file's joints and End Sites.
+Json skeleton_json(const Skeleton& s);
+Json skeleton_json(const BvhMotion& bvh);
+
+// Joint positions of frames, F stacked per row (frames × 3·joints), as the flat array the
+// page reads, rounded to 1e-7 (length units; the tests compare to 1e-6).
+Json positions_json(const Eigen::Ref<const RowMatrixXd>& F);
+// Global F (root channels applied) of every frame of a motion: frames × 3·joints.
+RowMatrixXd global_positions(const Skeleton& s, const Motion& m);
+// Pose-only F of every row of `thetas`.
+RowMatrixXd pose_positions(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas);
+
+// One animated skeleton of the motion scene.
+struct Actor {
+  std::string label;
+  double fps = 120;
+  Json skeleton;           // skeleton_json(...)
+  RowMatrixXd positions;   // frames × 3·joints, world frame
+};
+Json motion_scene(const std::vector<Actor>& actors, const std::string& title = {});
+
+// The straight line in angles and the exact geodesic between two poses (pose-only).
+struct BetweenOptions {
+  int segments = 10;
+  bool limits = false;
+  bool bound = true;  // also report ‖F(θ₁) − F(θ₂)‖
+};
+Json between_scene(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
+                   const Eigen::Ref<const Eigen::VectorXd>& b, const std::string& label_a,
+                   const std::string& label_b, const BetweenOptions& options = {});
+
+// The 2-D classical MDS of frames: groups (motions) of rows of θ, each row labelled by its
+// frame index in its motion.
+struct EmbeddingGroup {
+  std::string label;
+  RowMatrixXd thetas;
+  std::vector<long> frames;
+};
+struct EmbeddingOptions {
+  Metric metric = Metric::GeodesicApprox;
+  int segments = 10;
+  int threads = 0;
+};
+Json embedding_scene(const Skeleton& s, const std::vector<EmbeddingGroup>& groups,
+                     const EmbeddingOptions& options = {}, const std::string& title = {});
+// The same from a precomputed embedding (n × 2 coordinates, rows in group order).
+Json embedding_scene(const Skeleton& s, const std::vector<EmbeddingGroup>& groups,
+                     const Eigen::Ref<const Eigen::MatrixXd>& xy, const std::string& metric_label,
+                     const std::string& title = {});
+
+// `posegeo knn` output (cli.md, knn): PREFIX.indices.npy (int64, q × k), PREFIX.distances.npy
+// (float64, q × k), PREFIX.rows.tsv (row, file, index). Throws InputError naming the file.
+struct KnnRow {
+  std::string file;
+  long index = 0;
+};
+struct KnnFiles {
+  Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> indices;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> distances;
+  std::vector<KnnRow> rows;
+};
+KnnFiles read_knn(const std::string& prefix);
+// A 2-D int64 (or int32) .npy file.
+Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> read_npy_int64(const std::string& path);
+
+// One query and its neighbours: pose-only θ of each (the neighbours' in the order of the file).
+struct NeighbourQuery {
+  std::string label;
+  Eigen::VectorXd theta;
+  struct Neighbour {
+    long row = 0;
+    std::string file;
+    long index = 0;
+    double distance = 0;
+    Eigen::VectorXd theta;
+  };
+  std::vector<Neighbour> neighbours;
+};
+Json neighbours_scene(const Skeleton& s, const std::vector<NeighbourQuery>& queries,
+                      const std::string& metric_label = {}, const std::string& source = {});
+
+// Several scenes in one page (reproduce's results/viewer.html): a menu switches between them.
+Json scene_list(const std::vector<std::pair<std::string, Json>>& named_scenes, const std::string& title);
+
+// The page with `data` embedded; throws UsageError when the page was not built.
+std::string render_page(const Json& data);
+// render_page, written atomically.
+void write_page(const std::string& path, const Json& data);
+
+}  // namespace posegeo::view
