@@ -236,3 +236,23 @@ def bandwidth_for_clusters(D: ArrayLike, k: int, max_steps: int = 60) -> Optiona
 def silhouette_score(D: ArrayLike, labels: Sequence[int]) -> float: ...
 def cluster_accuracy(clusters: Sequence[int], classes: Sequence[int]) -> float: ...
 def mann_whitney_u(x: Sequence[float], y: Sequence[float]) -> MannWhitneyResult: ...
+
+# ---- the browser viewer (posegeo view) ---------------------------------------------
+def view(
+    scene: str,
+    out: PathLike,
+    skeleton: Skeleton,
+    motions: Sequence[Motion] = ...,
+    *,
+    labels: Optional[Sequence[str]] = None,
+    a: Optional[ArrayLike] = None,
+    b: Optional[ArrayLike] = None,
+    segments: int = 10,
+    limits: bool = False,
+    metric: str = "geodesic-approx",
+    stride: int = 0,
+    knn: Optional[PathLike] = None,
+    queries: Optional[ArrayLike] = None,
+    pose_only: bool = False,
+    title: str = "",
+) -> str: ...

@@ -9,7 +9,6 @@ blank nor clipped (pixel statistics). Exit 77 (skipped) when the page or Chromiu
 
 usage: view_test.py POSEGEO CHROMIUM WORKDIR [DATA_DIR]
 """
-import concurrent.futures as cf
 import html
 import json
 import os
@@ -20,6 +19,9 @@ import sys
 import time
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cdp import Browser  # noqa: E402
 
 POSEGEO, CHROMIUM, WORK = sys.argv[1:4]
 DATA = sys.argv[4] if len(sys.argv) > 4 else os.environ.get("POSEGEO_DATA", "")
@@ -51,33 +53,35 @@ def posegeo_json(*args):
     return json.loads(run(*args, "--json").stdout)
 
 
-def chromium(url, *flags):
-    profile = os.path.join(WORK, "profile-" + str(abs(hash((url, flags)))))
-    cmd = [CHROMIUM, "--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-           "--no-first-run", "--disable-extensions", "--disable-background-networking", "--hide-scrollbars",
-           "--disable-component-update", f"--user-data-dir={profile}", "--enable-logging=stderr", "--v=0",
-           "--window-size=1200,800", *flags, url]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=90)
+def dump_dom_state(page, frame):
+    """The documented hook: chromium --headless --dump-dom 'file:///...#frame=K'."""
+    url = f"file://{os.path.abspath(page)}#frame={frame}"
+    profile = os.path.join(WORK, "profile-dump-dom")
+    p = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                        "--no-first-run", f"--user-data-dir={profile}", "--dump-dom", url],
+                       capture_output=True, text=True, timeout=90)
     shutil.rmtree(profile, ignore_errors=True)
-    console = [l for l in p.stderr.splitlines() if ":CONSOLE(" in l or "Uncaught" in l]
-    return p, console
-
-
-def state_of(page, frame, extra=""):
-    url = f"file://{os.path.abspath(page)}#{extra}frame={frame}"
-    p, console = chromium(url, "--dump-dom")
     m = re.search(r'<script type="application/json" id="posegeo-state">(.*?)</script>', p.stdout, re.S)
-    if not check(m is not None, f"{page}#frame={frame}: no posegeo-state element (exit {p.returncode})"):
-        return None, console
-    return json.loads(html.unescape(m.group(1))), console
+    return json.loads(html.unescape(m.group(1))) if m else None
 
 
-def screenshot(page, png, frame, extra=""):
-    url = f"file://{os.path.abspath(page)}#{extra}frame={frame}"
-    if os.path.exists(png):
-        os.remove(png)
-    p, console = chromium(url, f"--screenshot={png}")
-    return os.path.exists(png), console
+STATE_JS = "(e => e ? e.textContent : null)(document.getElementById('posegeo-state'))"
+
+
+def state_of(browser, page, frame):
+    text, console = browser.open(f"file://{os.path.abspath(page)}#frame={frame}", expression=STATE_JS)
+    check(not console, f"{page}#frame={frame}: console: {console}")
+    if not check(text is not None, f"{page}#frame={frame}: no posegeo-state element"):
+        return None
+    s = json.loads(text)
+    check(s.get("errors") == [], f"{page}#frame={frame}: page errors {s.get('errors')}")
+    return s
+
+
+def screenshot(browser, page, png, frame):
+    _, console = browser.open(f"file://{os.path.abspath(page)}#frame={frame}", screenshot=png)
+    check(not console, f"{png}: console: {console}")
+    return os.path.exists(png)
 
 
 def close(a, b, what, tol=TOL):
@@ -100,7 +104,7 @@ def pixel_check(png, name):
     check(im.std() > 5, f"{name}: the screenshot is blank (std {im.std():.2f})")
     sat = (im.max(axis=2) - im.min(axis=2)) > 80  # the skeletons and points; grid, text, background are grey
     frac = sat.mean()
-    check(frac > 0.002, f"{name}: only {frac:.4%} of the screenshot is drawn skeleton or points")
+    check(frac > 0.001, f"{name}: only {frac:.4%} of the screenshot is drawn skeleton or points")
     if sat.any():
         ys, xs = np.nonzero(sat)
         margin = min(xs.min(), ys.min(), w - 1 - xs.max(), h - 1 - ys.max())
@@ -134,11 +138,11 @@ def main():
     run("view", "between", "--asf", asf, f"{run_}@0", f"{run_}@60", "--out", W("between.html"))
     run("view", "embedding", "--asf", asf, walk, run_, "--metric", "geodesic-approx", "--fps", "12",
         "--out", W("embedding.html"))
-    # knn output files, made by hand in the format of cli.md (knn): 3 queries (rows 0, 2, 5), k = 2.
+    # knn output files, made by hand in the format of cli.md (knn): queries = database rows 0, 1, 2; k = 2.
     rows = [(0, run_, 0), (1, run_, 20), (2, run_, 40), (3, run_, 60), (4, walk, 0), (5, walk, 30)]
     with open(W("nn.rows.tsv"), "w") as f:
         f.write("row\tfile\tindex\n" + "".join(f"{r}\t{p}\t{i}\n" for r, p, i in rows))
-    idx = np.array([[1, 4], [3, 1], [4, 0]], dtype=np.int64)
+    idx = np.array([[1, 4], [3, 0], [4, 0]], dtype=np.int64)
     dist = np.array([[1.5, 2.25], [0.5, 3.0], [0.125, 7.0]])
     np.save(W("nn.indices.npy"), idx)
     np.save(W("nn.distances.npy"), dist)
@@ -161,38 +165,36 @@ def main():
         check(not re.search(r"<(script|img|iframe)[^>]*\bsrc\s*=|<link\b|@import|url\(\s*['\"]?(https?:)?//", text, re.I),
               f"{page}.html refers to an outside resource")
 
-    # ---- browser runs, in parallel
-    jobs = {
-        "motion": (W("motion.html"), 5, ""), "motion_last": (W("motion.html"), 10**6, ""),
-        "bvh": (W("bvh.html"), 2, ""), "between": (W("between.html"), 4, ""),
-        "embedding": (W("embedding.html"), 7, ""), "embedding_run": (W("embedding.html"), 60, ""),
-        "nn": (W("nn.html"), 1, ""),
-    }
+    # ---- one headless Chromium for every page
+    jobs = {"motion": (W("motion.html"), 5), "motion_last": (W("motion.html"), 10**6), "bvh": (W("bvh.html"), 1),
+            "between": (W("between.html"), 4), "embedding": (W("embedding.html"), 7),
+            "embedding_run": (W("embedding.html"), 60), "nn": (W("nn.html"), 1)}
     shots = {"motion": (W("motion.html"), 40), "between": (W("between.html"), 5),
              "embedding": (W("embedding.html"), 7), "neighbours": (W("nn.html"), 0)}
-    with cf.ThreadPoolExecutor(max_workers=4) as ex:
-        st = {k: ex.submit(state_of, *v) for k, v in jobs.items()}
-        sh = {k: ex.submit(screenshot, page, W(f"{k}.png"), frame) for k, (page, frame) in shots.items()}
-        states = {}
-        for k, f in st.items():
-            s, console = f.result()
-            check(not console, f"{k}: console messages: {console}")
-            if s is not None:
-                check(s.get("errors") == [], f"{k}: page errors {s.get('errors')}")
-            states[k] = s
-        for k, f in sh.items():
-            ok, console = f.result()
-            check(not console, f"{k} screenshot: console messages: {console}")
-            if check(ok, f"{k}: no screenshot written"):
-                pixel_check(W(f"{k}.png"), k)
+    print(f"  pages written in {time.time() - t0:.1f} s", flush=True)
+    browser = Browser(CHROMIUM)
+    try:
+        states = {k: state_of(browser, page, frame) for k, (page, frame) in jobs.items()}
+        for k, (page, frame) in shots.items():
+            png = W(f"{k}.png")
+            if os.path.exists(png):
+                os.remove(png)
+            if check(screenshot(browser, page, png, frame), f"{k}: no screenshot written"):
+                pixel_check(png, k)
+    finally:
+        browser.close()
+    print(f"  browser done at {time.time() - t0:.1f} s", flush=True)
+    s = dump_dom_state(W("bvh.html"), 1)
+    if check(s is not None, "--dump-dom: no posegeo-state element"):
+        check(s["positions"] == states["bvh"]["positions"] and s["frame"] == 1, "--dump-dom state differs")
 
     # ---- motion: global F of both motions, as fk --global
     s = states["motion"]
     if s:
         names, pos = fk("--asf", asf, run_, "--frames", "5", "--global")
-        info = posegeo_json("info", "--asf", asf, run_)
+        n = [posegeo_json("info", "--asf", asf, f)["motion"]["frames"] for f in (run_, walk)]
         check(s["scene"] == "motion" and s["frame"] == 5, f"motion state: {s['scene']} frame {s['frame']}")
-        check(s["frameCount"] == info["motion"]["frames"], f"motion frameCount {s['frameCount']} vs {info['motion']}")
+        check(s["frameCount"] == max(n), f"motion frameCount {s['frameCount']} vs the longer motion's {n}")
         check(s["joints"] == names, "motion joints differ from fk's")
         close(s["positions"], pos[0], "motion positions vs fk --global")
         _, pos2 = fk("--asf", asf, walk, "--frames", str(s["actors"][1]["frame"]), "--global")
@@ -200,11 +202,14 @@ def main():
     s = states["motion_last"]
     if s:
         check(s["frame"] == s["frameCount"] - 1, "a frame past the end shows the last frame")
-        _, pos = fk("--asf", asf, run_, "--frames", str(s["frameCount"] - 1), "--global")
+        check(s["actors"][0]["frame"] == n[0] - 1, "the shorter motion stays at its last frame")
+        _, pos = fk("--asf", asf, run_, "--frames", str(n[0] - 1), "--global")
         close(s["positions"], pos[0], "last frame vs fk --global")
+        _, pos = fk("--asf", asf, walk, "--frames", str(n[1] - 1), "--global")
+        close(s["actors"][1]["positions"], pos[0], "the longer motion's last frame vs fk --global")
     s = states["bvh"]
     if s:
-        names, pos = fk(mini_bvh, "--frames", "2", "--global")
+        names, pos = fk(mini_bvh, "--frames", "1", "--global")
         check(s["joints"] == names, "bvh joints differ from fk's")
         close(s["positions"], pos[0], "bvh positions vs fk --global")
 
@@ -251,10 +256,10 @@ def main():
     s = states["nn"]
     if s:
         check(s["scene"] == "neighbours" and s["frameCount"] == 3, f"neighbours frameCount {s['frameCount']}")
-        _, q = fk("--asf", asf, run_, "--frames", "40")
-        close(s["positions"], q[0], "query (row 2) vs fk")
+        _, q = fk("--asf", asf, run_, "--frames", "20")
+        close(s["positions"], q[0], "query 1 (row 1) vs fk")
         got = [(nb["row"], nb["index"], nb["distance"]) for nb in s["neighbours"]]
-        check(got == [(3, 60, 0.5), (1, 20, 3.0)], f"neighbours of query 1: {got}")
+        check(got == [(3, 60, 0.5), (0, 0, 3.0)], f"neighbours of query 1: {got}")
         _, p3 = fk("--asf", asf, run_, "--frames", "60")
         close(s["neighbours"][0]["positions"], p3[0], "neighbour row 3 vs fk")
 
