@@ -16,6 +16,8 @@ export class Actor {
     const boneGeo = new THREE.CylinderGeometry(size * 0.009, size * 0.009, 1, 8, 1);
     const jointMat = new THREE.MeshLambertMaterial({ color });
     const boneMat = new THREE.MeshLambertMaterial({ color: new THREE.Color(color).multiplyScalar(0.75) });
+    this.jointMat = jointMat;
+    this.boneMat = boneMat;
     this.joints = [];
     this.bones = [];
     for (let j = 0; j < n; ++j) {
@@ -30,6 +32,11 @@ export class Actor {
         this.bones.push({ mesh: b, from: p, to: j });
       }
     }
+  }
+
+  setColor(color) {
+    this.jointMat.color.setHex(color);
+    this.boneMat.color.setHex(color).multiplyScalar(0.75);
   }
 
   // positions: array-like of 3·joints numbers.

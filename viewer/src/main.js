@@ -232,8 +232,7 @@ function embeddingScene() {
     attach(p) { player = p; },
     show(i) {
       actor.set(data.poses, i * 3 * J);
-      const c = colors[groupOf[i]];
-      for (const m of actor.joints) m.material.color.setHex(c);
+      actor.setColor(colors[groupOf[i]]);
       caption.el.textContent = labelOf(i);
       plot.highlight(i);
       stage.render();
