@@ -190,10 +190,17 @@ void run_neighbours(const ViewArgs& a) {
     throw InputError(a.knn + ".indices.npy", 0,
                      std::to_string(q) + " queries but " + std::to_string(k.rows.size()) +
                          " database rows: give the queries' poses with --query");
+  // rows.tsv names files as knn was given them: relative to where knn ran, which is usually
+  // here; otherwise relative to the knn files' folder.
+  auto resolve = [&](const std::string& file) {
+    namespace fs = std::filesystem;
+    const fs::path p(file), beside = fs::path(a.knn).parent_path() / p;
+    return (p.is_relative() && !fs::exists(p) && fs::exists(beside)) ? beside.string() : file;
+  };
   MotionSet set(a.asf, a.source_fps);
-  const Skeleton& s = set.skeleton(k.rows.front().file);
+  const Skeleton& s = set.skeleton(resolve(k.rows.front().file));
   auto pose_of = [&](const std::string& file, long index) {
-    return set.pose(file + "@" + std::to_string(index));
+    return set.pose(resolve(file) + "@" + std::to_string(index));
   };
   std::vector<view::NeighbourQuery> queries;
   for (long qi : parse_show(a.show, q, a.max_queries)) {

@@ -118,11 +118,42 @@ function motionScene() {
   const actors = data.actors.map((a, i) => {
     const actor = new Actor(a.skeleton, PALETTE[i % PALETTE.length], size);
     stage.add(actor);
-    if (data.actors.length > 1) stage.label(a.label, () => actor.top().add(new THREE.Vector3(0, size * 0.08, 0)));
+    if (data.actors.length > 1) stage.label(a.label, () => actor.top().add(new THREE.Vector3(0, size * (0.08 + 0.1 * i), 0)));
     return actor;
   });
   if (data.actors.length > 1) legend(pane, data.actors.map((a, i) => [a.label, PALETTE[i % PALETTE.length]]));
   stage.frame(box);
+  // A motion that travels (a walk across the room): the camera follows the first motion's
+  // root, at the distance that frames one skeleton, unless "follow" is unticked.
+  const travels = heightOf(box) > 2.5 * size;
+  const followBox = el('input', { type: 'checkbox', title: 'camera follows the first motion' }, null);
+  followBox.checked = travels;
+  const followLabel = el('label', {}, bar);
+  followLabel.append(followBox, ' follow');
+  const rootAt = (k) => {
+    const a = data.actors[0], o = frameOf(a, k) * 3 * a.skeleton.joints.length;
+    return new THREE.Vector3(a.positions[o], a.positions[o + 1], a.positions[o + 2]);
+  };
+  let followed = null;
+  const follow = (k) => {
+    if (!followBox.checked) { followed = null; return; }
+    const p = rootAt(k);
+    if (!followed) {
+      stage.controls.target.copy(p);
+      stage.fit(0.75 * size);
+    } else {
+      const d = p.clone().sub(followed);
+      stage.controls.target.add(d);
+      stage.camera.position.add(d);
+      stage.controls.update();
+    }
+    followed = p;
+  };
+  followBox.addEventListener('change', () => {
+    if (!followBox.checked) stage.frame(box);
+    followed = null;
+    scene.show(player.frame);
+  });
   const fps0 = data.actors[0].fps;
   const count = Math.max(...data.actors.map((a) => Math.ceil((a.frames * fps0) / a.fps)));
   info.textContent = data.actors.map((a) => `${a.label}: ${a.frames} frames at ${a.fps} Hz`).join(' · ');
@@ -131,6 +162,7 @@ function motionScene() {
     count, fps: fps0,
     show(k) {
       data.actors.forEach((a, i) => actors[i].set(a.positions, frameOf(a, k) * 3 * a.skeleton.joints.length));
+      follow(k);
       stage.render();
     },
     state(k) {
