@@ -5,7 +5,7 @@ include(CMakePackageConfigHelpers)
 
 set(POSEGEO_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/posegeo CACHE STRING
     "Where the CMake package files go, relative to the prefix")
-set(_posegeo_install_libs posegeo_core posegeo_kinematics posegeo_measures posegeo_learn)
+set(_posegeo_install_libs posegeo_core posegeo_kinematics posegeo_measures posegeo_learn posegeo_view)
 if(TARGET posegeo_experiments)
   list(APPEND _posegeo_install_libs posegeo_experiments)
 endif()
@@ -37,7 +37,7 @@ install(FILES ${PROJECT_BINARY_DIR}/posegeoConfig.cmake ${PROJECT_BINARY_DIR}/po
 # pkg-config: the libraries in link order, then what they need (Ceres is a shared
 # library on Debian and brings its own dependencies).
 set(POSEGEO_PC_LIBS "")
-foreach(lib IN ITEMS posegeo_experiments posegeo_learn posegeo_measures posegeo_kinematics posegeo_core)
+foreach(lib IN ITEMS posegeo_experiments posegeo_view posegeo_learn posegeo_measures posegeo_kinematics posegeo_core)
   if(TARGET ${lib})
     string(APPEND POSEGEO_PC_LIBS " -l${lib}")
   endif()

@@ -47,3 +47,5 @@ add_test(NAME install_consumer
                  -DCXX=${CMAKE_CXX_COMPILER} "-DGENERATOR=${CMAKE_GENERATOR}" -DPYTHON=/usr/bin/python3
                  -DWANT_PYTHON=${POSEGEO_PYTHON} -P ${PROJECT_SOURCE_DIR}/cmake/install_test.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
+
+add_subdirectory(viewer)
