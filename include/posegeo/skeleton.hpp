@@ -67,6 +67,7 @@ struct Bone {
 };
 
 struct Root {
+  std::string name = "root";  // joint 0's name (BVH: the ROOT's)
   // Channel order of AMC root lines: indices into {TX,TY,TZ,RX,RY,RZ} = 0..5.
   std::vector<int> order{0, 1, 2, 3, 4, 5};
   std::vector<Axis> axis_order{Axis::X, Axis::Y, Axis::Z};

@@ -62,10 +62,7 @@ void init_kinematics(py::module_& m);
 void init_measures(py::module_& m);
 void init_learn(py::module_& m);
 void init_data(py::module_& m);
-<<<<<<< HEAD
 void init_load(py::module_& m);
-=======
 void init_view(py::module_& m);
->>>>>>> viewer
 
 }  // namespace posegeo::python

@@ -18,9 +18,6 @@ PYBIND11_MODULE(_posegeo, m) {
   init_measures(m);
   init_learn(m);
   init_data(m);
-<<<<<<< HEAD
   init_load(m);
-=======
   init_view(m);
->>>>>>> viewer
 }

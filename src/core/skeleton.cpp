@@ -26,7 +26,7 @@ Eigen::Matrix3d euler_rotation(const std::vector<Axis>& order, const double* rad
 }
 
 std::vector<std::string> Skeleton::joint_names() const {
-  std::vector<std::string> names{"root"};
+  std::vector<std::string> names{root.name};
   for (const auto& b : bones) names.push_back(b.name);
   return names;
 }
@@ -68,7 +68,7 @@ void Skeleton::finalize() {
   std::unordered_map<std::string, int> by_name;
   for (int i = 0; i < n; ++i) {
     const Bone& b = bones[i];
-    if (b.name.empty() || b.name == "root") fail(b.source_line, "bad bone name '" + b.name + "'");
+    if (b.name.empty() || b.name == root.name) fail(b.source_line, "bad bone name '" + b.name + "'");
     if (!by_name.emplace(b.name, i).second) fail(b.source_line, "duplicate bone '" + b.name + "'");
     if (!b.direction.allFinite() || !std::isfinite(b.length) || !b.axis_angles.allFinite() || !b.offset.allFinite())
       fail(b.source_line, "bone '" + b.name + "' has a non-finite number");

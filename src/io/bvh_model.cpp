@@ -41,6 +41,7 @@ Skeleton bvh_skeleton(const BvhMotion& bvh) {
     s.root.bvh_channels.push_back(static_cast<int>(c));
   }
   s.root.product = DofProduct::AsListed;
+  s.root.name = r.name;
   s.root.offset = r.offset;
 
   const Eigen::Index frames = bvh.values.rows();
@@ -120,7 +121,7 @@ BvhMotion make_bvh(const Motion& motion, const Skeleton& model) {
   bvh.source = motion.source;
   bvh.frame_time = 1.0 / motion.fps;
   BvhJoint root;
-  root.name = model.name.empty() ? "root" : model.name;
+  root.name = model.root.name;
   root.offset = model.root.offset;
   for (int c : model.root.bvh_channels) root.channels.push_back(static_cast<BvhChannel>(c));
   bvh.joints.push_back(root);

@@ -129,7 +129,8 @@ def main():
     D16 = os.path.join(DATA, "subjects", "16")
     asf, walk, run_ = os.path.join(D16, "16.asf"), os.path.join(D16, "16_15.amc.gz"), os.path.join(D16, "16_35.amc.gz")
     here = os.path.dirname(os.path.abspath(__file__))
-    mini_bvh = os.path.join(here, "..", "data", "mini.bvh")
+    # A real BVH (tests/data/README.md); mini.bvh has a varying non-root position channel.
+    mini_bvh = os.path.join(here, "..", "data", "bvh", "mocapbank_walk.bvh")
     W = lambda n: os.path.join(WORK, n)
 
     # ---- pages
