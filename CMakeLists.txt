@@ -67,6 +67,11 @@ file(GLOB POSEGEO_MEASURES_SOURCES CONFIGURE_DEPENDS src/measures/*.cpp)
 posegeo_layer(posegeo_measures SOURCES ${POSEGEO_MEASURES_SOURCES}
               DEPS posegeo_kinematics Ceres::ceres OpenMP::OpenMP_CXX)
 
+# Exact k-NN search (src/search): a nanoflann kd-tree over lower-bound features.
+find_package(nanoflann REQUIRED)
+file(GLOB POSEGEO_SEARCH_SOURCES CONFIGURE_DEPENDS src/search/*.cpp)
+posegeo_layer(posegeo_search SOURCES ${POSEGEO_SEARCH_SOURCES} DEPS posegeo_measures nanoflann::nanoflann)
+
 file(GLOB POSEGEO_LEARN_SOURCES CONFIGURE_DEPENDS src/learn/*.cpp src/stats/*.cpp)
 posegeo_layer(posegeo_learn SOURCES ${POSEGEO_LEARN_SOURCES} DEPS Eigen3::Eigen)
 if(spectra_FOUND)
@@ -84,7 +89,7 @@ endif()
 
 # Everything, for the CLI, the Python module and the tests.
 add_library(posegeo INTERFACE)
-target_link_libraries(posegeo INTERFACE posegeo_measures posegeo_learn)
+target_link_libraries(posegeo INTERFACE posegeo_measures posegeo_search posegeo_learn)
 if(TARGET posegeo_experiments)
   target_link_libraries(posegeo INTERFACE posegeo_experiments)
 endif()

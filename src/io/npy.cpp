@@ -39,31 +39,49 @@ std::string_view dict_value(std::string_view dict, std::string_view key) {
 
 }  // namespace
 
-void write_npy(const std::string& path, const Eigen::Ref<const Matrix>& m) {
-  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(m.rows()) + ", " +
-                       std::to_string(m.cols()) + "), }";
+namespace {
+
+// A C-order .npy of any 8-byte element type (descr '<f8', '<i8').
+template <class M>
+std::string npy_of(const M& m, const char* descr) {
+  std::string header = std::string("{'descr': '") + descr + "', 'fortran_order': False, 'shape': (" +
+                       std::to_string(m.rows()) + ", " + std::to_string(m.cols()) + "), }";
   // Magic (6) + version (2) + length (2) + header + '\n' is a multiple of 64.
   const std::size_t total = (10 + header.size() + 1 + 63) / 64 * 64;
   header.append(total - 10 - header.size() - 1, ' ');
   header += '\n';
   std::string out;
-  const std::size_t bytes = static_cast<std::size_t>(m.size()) * sizeof(double);
+  using T = typename M::Scalar;
+  static_assert(sizeof(T) == 8);
+  const std::size_t bytes = static_cast<std::size_t>(m.size()) * sizeof(T);
   out.reserve(total + bytes);
   out.append("\x93NUMPY\x01\x00", 8);
   const auto len = static_cast<std::uint16_t>(header.size());
   out += static_cast<char>(len & 0xff);
   out += static_cast<char>(len >> 8);
   out += header;
-  // Little-endian host (x86-64, aarch64): the doubles go out as they are.
+  // Little-endian host (x86-64, aarch64): the values go out as they are.
   static_assert(std::endian::native == std::endian::little, "write_npy assumes a little-endian host");
   const std::size_t at = out.size();
   out.resize(at + bytes);
   // Row by row: a Ref may have an outer stride.
   for (Eigen::Index r = 0; r < m.rows(); ++r)
     if (m.cols() > 0)
-      std::memcpy(out.data() + at + static_cast<std::size_t>(r * m.cols()) * sizeof(double), m.row(r).data(),
-                  static_cast<std::size_t>(m.cols()) * sizeof(double));
-  write_file_atomic(path, out);
+      std::memcpy(out.data() + at + static_cast<std::size_t>(r * m.cols()) * sizeof(T), m.row(r).data(),
+                  static_cast<std::size_t>(m.cols()) * sizeof(T));
+  return out;
+}
+
+using MatrixI64 = Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+}  // namespace
+
+std::string npy_bytes(const Eigen::Ref<const Matrix>& m) { return npy_of(m, "<f8"); }
+std::string npy_bytes(const Eigen::Ref<const MatrixI64>& m) { return npy_of(m, "<i8"); }
+
+void write_npy(const std::string& path, const Eigen::Ref<const Matrix>& m) { write_file_atomic(path, npy_bytes(m)); }
+void write_npy(const std::string& path, const Eigen::Ref<const MatrixI64>& m) {
+  write_file_atomic(path, npy_bytes(m));
 }
 
 Matrix read_npy(const std::string& path) {

@@ -60,7 +60,10 @@ std::string read_file(const std::string& path) {
   return data;
 }
 
-void write_file_atomic(const std::string& path, const std::string& contents) {
+namespace {
+
+// Writes `contents` to a fresh temporary beside `path`; returns its name.
+std::string write_temporary(const std::string& path, const std::string& contents) {
   static std::atomic<unsigned long> counter{0};
   const auto stamp = static_cast<unsigned long>(std::chrono::steady_clock::now().time_since_epoch().count());
   // Unique among processes (pid), threads (counter) and reruns (time stamp).
@@ -87,11 +90,34 @@ void write_file_atomic(const std::string& path, const std::string& contents) {
     ::unlink(tmp.c_str());
     throw InputError(path, 0, "cannot write: " + errno_text(e));
   }
+  return tmp;
+}
+
+}  // namespace
+
+void write_file_atomic(const std::string& path, const std::string& contents) {
+  const std::string tmp = write_temporary(path, contents);
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     int e = errno;
     ::unlink(tmp.c_str());
     throw InputError(path, 0, "cannot write: " + errno_text(e));
   }
+}
+
+void write_files_atomic(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<std::string> tmps;
+  try {
+    for (const auto& [path, contents] : files) tmps.push_back(write_temporary(path, contents));
+  } catch (...) {
+    for (const std::string& t : tmps) ::unlink(t.c_str());
+    throw;
+  }
+  for (std::size_t i = 0; i < files.size(); ++i)
+    if (::rename(tmps[i].c_str(), files[i].first.c_str()) != 0) {
+      int e = errno;
+      for (std::size_t j = i; j < files.size(); ++j) ::unlink(tmps[j].c_str());
+      throw InputError(files[i].first, 0, "cannot write: " + errno_text(e));
+    }
 }
 
 }  // namespace posegeo

@@ -1,12 +1,20 @@
 #pragma once
-// NumPy .npy files (format 1.0, float64 little-endian, C order).
+// NumPy .npy files (format 1.0, float64 or int64 little-endian, C order).
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 
 namespace posegeo {
 
 // Writes whole or not at all (temporary file, then rename). Throws InputError on I/O failure.
 void write_npy(const std::string& path, const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& m);
+// int64 ('<i8'), e.g. neighbour indices.
+void write_npy(const std::string& path,
+               const Eigen::Ref<const Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& m);
+// The bytes of those files, for publishing several files together (write_files_atomic).
+std::string npy_bytes(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& m);
+std::string npy_bytes(
+    const Eigen::Ref<const Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& m);
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> read_npy(const std::string& path);
 
 }  // namespace posegeo

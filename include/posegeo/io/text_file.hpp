@@ -1,6 +1,8 @@
 #pragma once
 // Whole-file reading (gzip transparently) and atomic writing.
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace posegeo {
 
@@ -12,5 +14,9 @@ std::string read_file(const std::string& path);
 // `path`: readers see the old file or the whole new one, never a part. A failure
 // leaves any existing file untouched and throws InputError naming `path`.
 void write_file_atomic(const std::string& path, const std::string& contents);
+
+// Several files published together: every temporary is written first, then all
+// are renamed; a failure while writing leaves every existing file untouched.
+void write_files_atomic(const std::vector<std::pair<std::string, std::string>>& files);
 
 }  // namespace posegeo

@@ -1,0 +1,413 @@
+// Exact k-NN search (knn.hpp): a kd-tree over the Euclidean lower-bound
+// features, then the measure itself on the candidates in increasing bound
+// order, stopping when the next bound exceeds the k-th best distance.
+//
+// Per query:
+//   1. the k nearest non-excluded rows by the bound (kd-tree k-NN with a
+//      filtering result set); the measure on all of them gives R = the k-th
+//      best distance so far;
+//   2. every non-excluded row with bound ≤ R (kd-tree radius search), sorted by
+//      (bound, row); the measure on them in that order, in small chunks, R
+//      shrinking as better rows are found, until the next bound exceeds R.
+// Rows never evaluated have a bound > R ≥ their distance's lower bound, so the
+// result is exact. Bounds come from a different computation than the measure
+// (nanoflann's sums, forward_kinematics_batch instead of the kernels' own F),
+// so "exceeds" means by more than a relative 1e-8 plus 1e-10: far above their
+// rounding (~1e-15 relative) and far below any gap that would matter.
+//
+// Distances are computed by cross_distances_into (candidates as rows, the query
+// as the one column, one thread), the matrix code: a pair's value depends only on
+// its two poses (pairwise.hpp), so these are the bits of pairwise_distances.
+// Queries are independent tasks taken from a shared counter, each computed by one
+// thread alone, so the result is the same bits for any thread count.
+#include "posegeo/knn.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <limits>
+#include <nanoflann.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "posegeo/error.hpp"
+#include "posegeo/kinematics.hpp"
+#include "posegeo/pairwise.hpp"
+
+namespace posegeo {
+namespace {
+
+using Index = std::uint32_t;
+
+constexpr double kRelSlack = 1e-8, kAbsSlack = 1e-10;
+
+// The largest squared bound a row may have and still need its distance evaluated.
+double threshold_sq(double r) {
+  const double t = r * (1 + kRelSlack) + kAbsSlack;
+  return t * t;
+}
+
+// φ(θ) of knn.hpp, all columns.
+RowMatrixXd bound_features(const Skeleton& s, Metric m, const Eigen::Ref<const RowMatrixXd>& thetas) {
+  switch (m) {
+    case Metric::Angle: return thetas;
+    case Metric::Position:
+    case Metric::GeodesicApprox:
+    case Metric::Geodesic: {
+      RowMatrixXd F(thetas.rows(), 3 * s.joints());
+      forward_kinematics_batch(s, thetas, F);
+      return F;
+    }
+    case Metric::Spheres: {
+      const int nb = s.num_bones();
+      RowMatrixXd U = RowMatrixXd::Zero(thetas.rows(), 3 * nb);
+      Eigen::Matrix3Xd u(3, nb);
+      for (Eigen::Index i = 0; i < thetas.rows(); ++i) {
+        bone_directions(s, thetas.row(i).transpose(), u);
+        for (int b = 0; b < nb; ++b) {
+          const double len = s.bones[b].length, norm = u.col(b).norm();
+          if (len > 0 && norm > 0) U.row(i).segment<3>(3 * b) = (len / norm) * u.col(b).transpose();
+        }
+      }
+      return U;
+    }
+  }
+  throw UsageError("unknown metric");
+}
+
+// The columns that vary over the rows of a and b (the others add exact zeros).
+std::vector<int> varying_columns(const RowMatrixXd& a, const RowMatrixXd* b) {
+  std::vector<int> keep;
+  for (int k = 0; k < a.cols(); ++k) {
+    const double v = a.rows() > 0 ? a(0, k) : 0.0;
+    bool varies = false;
+    for (Eigen::Index i = 0; i < a.rows() && !varies; ++i) varies = a(i, k) != v;
+    if (b)
+      for (Eigen::Index i = 0; i < b->rows() && !varies; ++i) varies = (*b)(i, k) != v;
+    if (varies) keep.push_back(k);
+  }
+  if (keep.empty()) keep.push_back(0);
+  return keep;
+}
+
+RowMatrixXd select_columns(const RowMatrixXd& m, const std::vector<int>& cols) {
+  RowMatrixXd out(m.rows(), cols.size());
+  for (std::size_t k = 0; k < cols.size(); ++k) out.col(k) = m.col(cols[k]);
+  return out;
+}
+
+struct Dataset {
+  const RowMatrixXd& x;
+  std::size_t kdtree_get_point_count() const { return static_cast<std::size_t>(x.rows()); }
+  double kdtree_get_pt(Index i, std::size_t d) const { return x(i, static_cast<Eigen::Index>(d)); }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+};
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Adaptor<double, Dataset, double, Index>, Dataset, -1,
+                                                  Index>;
+
+// Which rows a query may not have as neighbours.
+struct Exclusion {
+  const KnnOptions& o;
+  bool self;  // graph: the query's own row
+  bool any() const { return self || !o.groups.empty(); }
+  bool operator()(std::size_t q, Index j) const {
+    if (self && j == q) return true;
+    if (o.groups.empty() || o.groups[j] != o.query_groups[q]) return false;
+    return o.window < 0 || std::llabs(o.frames[j] - o.query_frames[q]) <= o.window;
+  }
+};
+
+using Cand = std::pair<double, Index>;  // (squared bound or distance, row)
+
+// The k0 nearest non-excluded rows by the bound.
+class FilteredKnn {
+ public:
+  FilteredKnn(std::size_t capacity, const Exclusion& ex, std::size_t q, std::vector<Cand>& out)
+      : cap_(capacity), ex_(ex), q_(q), out_(out) {
+    out_.clear();
+  }
+  std::size_t size() const { return out_.size(); }
+  bool full() const { return out_.size() == cap_; }
+  double worstDist() const { return full() ? out_.back().first : std::numeric_limits<double>::max(); }
+  bool addPoint(double d, Index j) {
+    if (ex_(q_, j)) return true;
+    const Cand c{d, j};
+    if (full()) {
+      if (!(c < out_.back())) return true;
+      out_.pop_back();
+    }
+    out_.insert(std::upper_bound(out_.begin(), out_.end(), c), c);
+    return true;
+  }
+
+ private:
+  std::size_t cap_;
+  const Exclusion& ex_;
+  std::size_t q_;
+  std::vector<Cand>& out_;
+};
+
+// Every non-excluded row with squared bound < radius.
+class FilteredRadius {
+ public:
+  FilteredRadius(double radius_sq, const Exclusion& ex, std::size_t q, std::vector<Cand>& out)
+      : r_(radius_sq), ex_(ex), q_(q), out_(out) {
+    out_.clear();
+  }
+  std::size_t size() const { return out_.size(); }
+  bool full() const { return true; }
+  double worstDist() const { return r_; }
+  bool addPoint(double d, Index j) {
+    if (d < r_ && !ex_(q_, j)) out_.emplace_back(d, j);
+    return true;
+  }
+
+ private:
+  double r_;
+  const Exclusion& ex_;
+  std::size_t q_;
+  std::vector<Cand>& out_;
+};
+
+// The k best (distance, row) so far, ascending, ties by the smaller row.
+struct Best {
+  std::size_t k;
+  std::vector<Cand> v;
+  void add(double d, Index j) {
+    const Cand c{d, j};
+    if (v.size() == k) {
+      if (!(c < v.back())) return;
+      v.pop_back();
+    }
+    v.insert(std::upper_bound(v.begin(), v.end(), c), c);
+  }
+  double kth() const { return v.size() == k ? v.back().first : std::numeric_limits<double>::infinity(); }
+};
+
+// Per-thread buffers.
+struct Work {
+  std::vector<Cand> first, cands;
+  std::vector<Index> chunk_rows;
+  RowMatrixXd chunk;
+  Eigen::MatrixXd out;
+};
+
+struct Search {
+  const Skeleton& s;
+  const RowMatrixXd& db;
+  Eigen::Ref<const RowMatrixXd> queries;
+  const RowMatrixXd& qfeat;  // query features (kept columns)
+  const Tree& tree;
+  const Exclusion& ex;
+  PairwiseOptions po;       // one thread
+  std::size_t k;
+  std::size_t chunk_size;   // candidates per evaluation after the first k
+
+  // D(db rows, query q) into best; returns the evaluations.
+  std::size_t evaluate(Work& w, std::size_t q, const Index* rows, std::size_t m, Best& best) const {
+    w.chunk.resize(static_cast<Eigen::Index>(m), db.cols());
+    for (std::size_t i = 0; i < m; ++i) w.chunk.row(static_cast<Eigen::Index>(i)) = db.row(rows[i]);
+    w.out.resize(static_cast<Eigen::Index>(m), 1);
+    cross_distances_into(s, w.chunk, queries.row(static_cast<Eigen::Index>(q)), w.out, po);
+    for (std::size_t i = 0; i < m; ++i) best.add(w.out(static_cast<Eigen::Index>(i), 0), rows[i]);
+    return m;
+  }
+
+  std::size_t run(std::size_t q, Work& w, std::int64_t* idx_out, double* dist_out) const {
+    const double* x = qfeat.row(static_cast<Eigen::Index>(q)).data();
+    Best best{k, {}};
+    std::size_t evaluated = 0;
+    FilteredKnn first(k, ex, q, w.first);
+    tree.findNeighbors(first, x, nanoflann::SearchParams(32, 0.0f, false));
+    if (w.first.size() < k)
+      throw UsageError("k = " + std::to_string(k) + " but query " + std::to_string(q) + " has only " +
+                       std::to_string(w.first.size()) + " candidate rows (database rows less exclusions)");
+    w.chunk_rows.clear();
+    for (const Cand& c : w.first) w.chunk_rows.push_back(c.second);
+    evaluated += evaluate(w, q, w.chunk_rows.data(), w.chunk_rows.size(), best);
+
+    // Every row with bound ≤ R (R = the k-th best so far); the first k are done.
+    FilteredRadius near(threshold_sq(best.kth()), ex, q, w.cands);
+    tree.findNeighbors(near, x, nanoflann::SearchParams(32, 0.0f, false));
+    std::sort(w.cands.begin(), w.cands.end());
+    std::sort(w.chunk_rows.begin(), w.chunk_rows.end());
+    const std::vector<Index> done = w.chunk_rows;
+    std::size_t pos = 0;
+    while (true) {
+      const double limit = threshold_sq(best.kth());
+      w.chunk_rows.clear();
+      while (pos < w.cands.size() && w.chunk_rows.size() < chunk_size && w.cands[pos].first <= limit) {
+        const Index j = w.cands[pos++].second;
+        if (!std::binary_search(done.begin(), done.end(), j)) w.chunk_rows.push_back(j);
+      }
+      if (w.chunk_rows.empty()) break;
+      evaluated += evaluate(w, q, w.chunk_rows.data(), w.chunk_rows.size(), best);
+    }
+    for (std::size_t i = 0; i < k; ++i) {
+      idx_out[i] = static_cast<std::int64_t>(best.v[i].second);
+      dist_out[i] = best.v[i].first;
+    }
+    return evaluated;
+  }
+};
+
+void check_poses(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas, const char* what) {
+  if (thetas.cols() != s.dofs)
+    throw UsageError(std::string(what) + " have " + std::to_string(thetas.cols()) + " angles per pose, the skeleton " +
+                     std::to_string(s.dofs) + " dofs");
+  for (Eigen::Index i = 0; i < thetas.rows(); ++i)
+    if (!thetas.row(i).allFinite())
+      throw UsageError(std::string(what) + ": pose " + std::to_string(i) + " has a non-finite angle");
+}
+
+void check_length(const std::vector<std::int64_t>& v, Eigen::Index n, const char* what) {
+  if (static_cast<Eigen::Index>(v.size()) != n)
+    throw UsageError(std::string("knn: ") + what + " has " + std::to_string(v.size()) + " entries, expected " +
+                     std::to_string(n));
+}
+
+// Metrics with the same bound features share an index.
+int feature_kind(Metric m) {
+  switch (m) {
+    case Metric::Angle: return 0;
+    case Metric::Spheres: return 2;
+    default: return 1;
+  }
+}
+
+}  // namespace
+
+struct KnnIndex::Impl {
+  Skeleton s;
+  RowMatrixXd db;
+  Metric metric;
+  std::vector<int> cols;  // feature columns that vary over the database
+  RowMatrixXd feat;       // database features (those columns)
+  Dataset data{feat};
+  std::unique_ptr<Tree> tree;
+
+  Impl(const Skeleton& sk, const Eigen::Ref<const RowMatrixXd>& database, Metric m) : s(sk), db(database), metric(m) {
+    if (db.rows() >= static_cast<Eigen::Index>(std::numeric_limits<Index>::max()))
+      throw UsageError("knn: the database has too many rows");
+    check_poses(s, db, "database poses");
+    const RowMatrixXd all = bound_features(s, metric, db);
+    cols = varying_columns(all, nullptr);
+    feat = select_columns(all, cols);
+    tree = std::make_unique<Tree>(static_cast<int>(cols.size()), data, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  }
+
+  KnnResult run(const Eigen::Ref<const RowMatrixXd>& queries, bool graph, KnnOptions o) const {
+    if (feature_kind(o.metric) != feature_kind(metric))
+      throw UsageError(std::string("knn: an index for ") + std::string(metric_name(metric)) + " cannot search by " +
+                       std::string(metric_name(o.metric)));
+    if (o.k < 1) throw UsageError("knn: k must be ≥ 1, not " + std::to_string(o.k));
+    if (o.threads < 0) throw UsageError("threads must be ≥ 0 (0 = all cores), not " + std::to_string(o.threads));
+    if (!graph) check_poses(s, queries, "query poses");
+    if (!o.groups.empty()) {
+      check_length(o.groups, db.rows(), "groups");
+      if (o.window >= 0) check_length(o.frames, db.rows(), "frames");
+      if (graph) {
+        if (o.query_groups.empty()) o.query_groups = o.groups;
+        if (o.query_frames.empty()) o.query_frames = o.frames;
+      }
+      check_length(o.query_groups, queries.rows(), "query_groups");
+      if (o.window >= 0) check_length(o.query_frames, queries.rows(), "query_frames");
+    }
+    PairwiseOptions po;
+    po.metric = o.metric;
+    po.segments = o.segments;
+    po.limits = o.limits;
+    po.threads = 1;
+    // Segments and the like: checked by the matrix code on an empty problem.
+    cross_distances(s, db.topRows(0), db.topRows(0), po);
+
+    const std::size_t n = static_cast<std::size_t>(db.rows()), nq = static_cast<std::size_t>(queries.rows());
+    KnnResult r;
+    r.indices.resize(queries.rows(), o.k);
+    r.distances.resize(queries.rows(), o.k);
+    r.pairs_total = graph ? n * (n - (n > 0)) : nq * n;
+    if (nq == 0) return r;
+    if (static_cast<std::size_t>(o.k) > n - (graph ? 1 : 0))
+      throw UsageError("knn: k = " + std::to_string(o.k) + " but the database has only " +
+                       std::to_string(n - (graph ? 1 : 0)) + " candidate rows");
+
+    // Query features: the database's varying columns (a column constant over the
+    // database but not the queries is left out: the bound only gets weaker).
+    const RowMatrixXd qf = graph ? RowMatrixXd() : select_columns(bound_features(s, metric, queries), cols);
+    const Exclusion ex{o, graph};
+    const Search search{s,  db, queries, graph ? feat : qf, *tree, ex, po, static_cast<std::size_t>(o.k),
+                        o.metric == Metric::Geodesic ? std::size_t{1} : std::size_t{8}};
+
+    // Queries are tasks from a shared counter (as run_tasks in src/measures).
+    using clock = std::chrono::steady_clock;
+    std::atomic<std::size_t> next{0}, done{0}, evaluated{0};
+    std::atomic<bool> stop{false};
+    std::exception_ptr error;
+    if (o.progress) o.progress(0, nq);
+    const int threads = static_cast<int>(
+        std::min<std::size_t>(static_cast<std::size_t>(o.threads > 0 ? o.threads : omp_get_max_threads()), nq));
+#pragma omp parallel num_threads(threads)
+    {
+      try {
+        Work w;
+        const bool reporter = o.progress && omp_get_thread_num() == 0;
+        auto last = clock::now();
+        std::size_t mine = 0;
+        while (!stop.load(std::memory_order_relaxed)) {
+          const std::size_t q = next.fetch_add(1, std::memory_order_relaxed);
+          if (q >= nq) break;
+          mine += search.run(q, w, r.indices.row(static_cast<Eigen::Index>(q)).data(),
+                             r.distances.row(static_cast<Eigen::Index>(q)).data());
+          const std::size_t now_done = done.fetch_add(1, std::memory_order_relaxed) + 1;
+          if (reporter) {
+            const auto now = clock::now();
+            if (now - last >= std::chrono::milliseconds(100)) {
+              last = now;
+              o.progress(now_done, nq);
+            }
+          }
+        }
+        evaluated.fetch_add(mine, std::memory_order_relaxed);
+      } catch (...) {
+#pragma omp critical(posegeo_knn_error)
+        if (!error) error = std::current_exception();
+        stop.store(true, std::memory_order_relaxed);
+      }
+    }
+    if (error) std::rethrow_exception(error);
+    if (o.progress) o.progress(nq, nq);
+    r.pairs_evaluated = evaluated.load();
+    return r;
+  }
+};
+
+KnnIndex::KnnIndex(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& database, Metric metric)
+    : impl_(std::make_unique<Impl>(s, database, metric)) {}
+KnnIndex::~KnnIndex() = default;
+KnnIndex::KnnIndex(KnnIndex&&) noexcept = default;
+KnnIndex& KnnIndex::operator=(KnnIndex&&) noexcept = default;
+Eigen::Index KnnIndex::rows() const { return impl_->db.rows(); }
+KnnResult KnnIndex::search(const Eigen::Ref<const RowMatrixXd>& queries, const KnnOptions& options) const {
+  return impl_->run(queries, false, options);
+}
+KnnResult KnnIndex::graph(const KnnOptions& options) const { return impl_->run(impl_->db, true, options); }
+
+KnnResult knn_graph(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& database, const KnnOptions& options) {
+  return KnnIndex(s, database, options.metric).graph(options);
+}
+
+KnnResult knn_search(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& database,
+                     const Eigen::Ref<const RowMatrixXd>& queries, const KnnOptions& options) {
+  return KnnIndex(s, database, options.metric).search(queries, options);
+}
+
+}  // namespace posegeo
