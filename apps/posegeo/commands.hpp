@@ -11,6 +11,7 @@ void add_fk(CLI::App& app);
 void add_distance(CLI::App& app);
 void add_geodesic(CLI::App& app);
 void add_matrix(CLI::App& app);
+void add_knn(CLI::App& app);
 void add_reproduce(CLI::App& app);
 
 }  // namespace posegeo::cli

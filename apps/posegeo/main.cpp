@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   posegeo::cli::add_distance(app);
   posegeo::cli::add_geodesic(app);
   posegeo::cli::add_matrix(app);
+  posegeo::cli::add_knn(app);
   posegeo::cli::add_reproduce(app);
   try {
     app.parse(argc, argv);
