@@ -41,6 +41,7 @@ from ._posegeo import (
     find_data_dir,
     first_component_share,
     geodesic,
+    knn,
     load_amc,
     load_asf,
     load_bvh,
@@ -83,6 +84,8 @@ __all__ = [
     "find_data_dir",
     "first_component_share",
     "geodesic",
+    "knn",
+    "knn_graph",
     "load_amc",
     "load_asf",
     "load_bvh",
@@ -104,3 +107,26 @@ __all__ = [
     "write_bvh",
     "write_npy",
 ]
+
+
+def knn_graph(skeleton, thetas, k=10, metric="geodesic-approx", mode="distance", **options):
+    """The exact k-NN graph of the rows of `thetas` as a ``scipy.sparse.csr_matrix``.
+
+    Row i holds its k nearest other rows (:func:`knn` without queries; `options`
+    are knn's: segments, limits, groups, frames, window, threads, progress) in
+    ascending distance, zeros stored explicitly, so scikit-learn takes it as a
+    precomputed neighbourhood graph: ``Isomap(metric="precomputed")``,
+    ``DBSCAN(metric="precomputed")``, ``SpectralClustering(affinity=
+    "precomputed_nearest_neighbors")``; they count a sample as its own neighbour,
+    so give them n_neighbors <= k - 1. mode="connectivity" stores ones instead.
+    """
+    import numpy as np
+    from scipy.sparse import csr_matrix
+
+    if mode not in ("distance", "connectivity"):
+        raise ValueError(f"mode must be 'distance' or 'connectivity', not {mode!r}")
+    indices, distances = knn(skeleton, thetas, k=k, metric=metric, **options)
+    n = indices.shape[0]
+    data = distances.ravel() if mode == "distance" else np.ones(indices.size)
+    indptr = np.arange(0, n * k + 1, k, dtype=np.int64)
+    return csr_matrix((data, indices.ravel(), indptr), shape=(n, n))

@@ -204,6 +204,32 @@ def geodesic(
 def straight_line(a: ArrayLike, b: ArrayLike, segments: int = 10) -> FloatArray: ...
 def curve_length(skeleton: Skeleton, curve: ArrayLike) -> float: ...
 def curve_energy(skeleton: Skeleton, curve: ArrayLike) -> float: ...
+def knn(
+    skeleton: Skeleton,
+    database: ArrayLike,
+    queries: Optional[ArrayLike] = None,
+    k: int = 10,
+    metric: str = "geodesic-approx",
+    segments: int = 10,
+    limits: bool = False,
+    groups: Optional[ArrayLike] = None,
+    frames: Optional[ArrayLike] = None,
+    query_groups: Optional[ArrayLike] = None,
+    query_frames: Optional[ArrayLike] = None,
+    window: int = -1,
+    threads: int = 0,
+    progress: Optional[Callable[[int, int], object]] = None,
+    stats: bool = False,
+) -> tuple: ...
+# Defined in posegeo/__init__.py (pure Python over knn); returns scipy.sparse.csr_matrix.
+def knn_graph(
+    skeleton: Skeleton,
+    thetas: ArrayLike,
+    k: int = 10,
+    metric: str = "geodesic-approx",
+    mode: str = "distance",
+    **options: object,
+) -> object: ...
 def pairwise(
     skeleton: Skeleton,
     thetas: ArrayLike,

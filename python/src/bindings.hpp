@@ -62,5 +62,6 @@ void init_kinematics(py::module_& m);
 void init_measures(py::module_& m);
 void init_learn(py::module_& m);
 void init_data(py::module_& m);
+void init_search(py::module_& m);
 
 }  // namespace posegeo::python

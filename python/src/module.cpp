@@ -18,4 +18,5 @@ PYBIND11_MODULE(_posegeo, m) {
   init_measures(m);
   init_learn(m);
   init_data(m);
+  init_search(m);
 }

@@ -31,6 +31,8 @@
 #include <cstdlib>
 #include <exception>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <nanoflann.hpp>
 #include <string>
 #include <utility>
@@ -196,21 +198,23 @@ struct Best {
 // Per-thread buffers.
 struct Work {
   std::vector<Cand> first, cands;
-  std::vector<Index> chunk_rows;
-  RowMatrixXd chunk;
-  Eigen::MatrixXd out;
+  std::vector<Index> chunk_rows, done;
+  RowMatrixXd chunk, qblock;
+  Eigen::MatrixXd out, G;  // G: n × block, X·Qᵀ (dense stage)
 };
 
 struct Search {
   const Skeleton& s;
   const RowMatrixXd& db;
   Eigen::Ref<const RowMatrixXd> queries;
-  const RowMatrixXd& qfeat;  // query features (kept columns)
-  const Tree& tree;
+  const RowMatrixXd& feat;   // database features (centred, kept columns)
+  const Eigen::VectorXd& fnorm;  // their squared norms
+  const RowMatrixXd& qfeat;  // query features (the same columns and centre)
+  const Tree* tree;          // kd-tree stage, or null: dense stage
   const Exclusion& ex;
-  PairwiseOptions po;       // one thread
+  PairwiseOptions po;        // one thread
   std::size_t k;
-  std::size_t chunk_size;   // candidates per evaluation after the first k
+  std::size_t chunk_size;    // candidates per evaluation after the first k
 
   // D(db rows, query q) into best; returns the evaluations.
   std::size_t evaluate(Work& w, std::size_t q, const Index* rows, std::size_t m, Best& best) const {
@@ -222,32 +226,27 @@ struct Search {
     return m;
   }
 
-  std::size_t run(std::size_t q, Work& w, std::int64_t* idx_out, double* dist_out) const {
-    const double* x = qfeat.row(static_cast<Eigen::Index>(q)).data();
-    Best best{k, {}};
-    std::size_t evaluated = 0;
-    FilteredKnn first(k, ex, q, w.first);
-    tree.findNeighbors(first, x, nanoflann::SearchParams(32, 0.0f, false));
-    if (w.first.size() < k)
-      throw UsageError("k = " + std::to_string(k) + " but query " + std::to_string(q) + " has only " +
-                       std::to_string(w.first.size()) + " candidate rows (database rows less exclusions)");
-    w.chunk_rows.clear();
-    for (const Cand& c : w.first) w.chunk_rows.push_back(c.second);
-    evaluated += evaluate(w, q, w.chunk_rows.data(), w.chunk_rows.size(), best);
+  void too_few(std::size_t q, std::size_t have) const {
+    throw UsageError("k = " + std::to_string(k) + " but query " + std::to_string(q) + " has only " +
+                     std::to_string(have) + " candidate rows (database rows less exclusions)");
+  }
 
-    // Every row with bound ≤ R (R = the k-th best so far); the first k are done.
-    FilteredRadius near(threshold_sq(best.kth()), ex, q, w.cands);
-    tree.findNeighbors(near, x, nanoflann::SearchParams(32, 0.0f, false));
+  // The measure on w.first (the k nearest by the bound), then on w.cands (every
+  // row the bound of R = that k-th distance does not rule out, any order) in
+  // increasing bound order until the next bound exceeds the k-th best distance.
+  std::size_t finish(std::size_t q, Work& w, Best& best, std::int64_t* idx_out, double* dist_out) const {
+    std::size_t evaluated = 0;
     std::sort(w.cands.begin(), w.cands.end());
-    std::sort(w.chunk_rows.begin(), w.chunk_rows.end());
-    const std::vector<Index> done = w.chunk_rows;
+    w.done.clear();
+    for (const Cand& c : w.first) w.done.push_back(c.second);
+    std::sort(w.done.begin(), w.done.end());
     std::size_t pos = 0;
     while (true) {
       const double limit = threshold_sq(best.kth());
       w.chunk_rows.clear();
       while (pos < w.cands.size() && w.chunk_rows.size() < chunk_size && w.cands[pos].first <= limit) {
         const Index j = w.cands[pos++].second;
-        if (!std::binary_search(done.begin(), done.end(), j)) w.chunk_rows.push_back(j);
+        if (!std::binary_search(w.done.begin(), w.done.end(), j)) w.chunk_rows.push_back(j);
       }
       if (w.chunk_rows.empty()) break;
       evaluated += evaluate(w, q, w.chunk_rows.data(), w.chunk_rows.size(), best);
@@ -257,6 +256,58 @@ struct Search {
       dist_out[i] = best.v[i].first;
     }
     return evaluated;
+  }
+
+  // kd-tree stage: the k nearest by the bound, then a radius search.
+  std::size_t run_tree(std::size_t q, Work& w, std::int64_t* idx_out, double* dist_out) const {
+    const double* x = qfeat.row(static_cast<Eigen::Index>(q)).data();
+    Best best{k, {}};
+    FilteredKnn first(k, ex, q, w.first);
+    tree->findNeighbors(first, x, nanoflann::SearchParams(32, 0.0f, false));
+    if (w.first.size() < k) too_few(q, w.first.size());
+    w.chunk_rows.clear();
+    for (const Cand& c : w.first) w.chunk_rows.push_back(c.second);
+    std::size_t evaluated = evaluate(w, q, w.chunk_rows.data(), w.chunk_rows.size(), best);
+    FilteredRadius near(threshold_sq(best.kth()), ex, q, w.cands);
+    tree->findNeighbors(near, x, nanoflann::SearchParams(32, 0.0f, false));
+    return evaluated + finish(q, w, best, idx_out, dist_out);
+  }
+
+  // Dense stage: g = query q's column of G = X·Qᵀ, so the squared bound to row j
+  // is fnorm[j] + ‖q‖² − 2g[j], with a rounding error below 1e-12·(fnorm[j] + ‖q‖²)
+  // (sums of ~100 products of centred features err by ~1e-14 of that), which
+  // the candidates' values subtract: they stay lower bounds.
+  std::size_t run_dense(std::size_t q, const double* g, Work& w, std::int64_t* idx_out, double* dist_out) const {
+    const double qn = qfeat.row(static_cast<Eigen::Index>(q)).squaredNorm();
+    const Index n = static_cast<Index>(feat.rows());
+    // The k smallest (bound², row), a max-heap on w.first.
+    auto& h = w.first;
+    h.clear();
+    for (Index j = 0; j < n; ++j) {
+      const double d2 = fnorm[j] + qn - 2 * g[j];
+      if (h.size() == k && !(Cand{d2, j} < h.front())) continue;
+      if (ex(q, j)) continue;
+      if (h.size() == k) {
+        std::pop_heap(h.begin(), h.end());
+        h.back() = {d2, j};
+      } else {
+        h.emplace_back(d2, j);
+      }
+      std::push_heap(h.begin(), h.end());
+    }
+    if (h.size() < k) too_few(q, h.size());
+    Best best{k, {}};
+    w.chunk_rows.clear();
+    for (const Cand& c : h) w.chunk_rows.push_back(c.second);
+    std::size_t evaluated = evaluate(w, q, w.chunk_rows.data(), w.chunk_rows.size(), best);
+    const double limit = threshold_sq(best.kth());
+    w.cands.clear();
+    for (Index j = 0; j < n; ++j) {
+      const double d2 = fnorm[j] + qn - 2 * g[j];
+      const double low = d2 - 1e-12 * (fnorm[j] + qn);  // ≤ the exact squared bound
+      if (low <= limit && !ex(q, j)) w.cands.emplace_back(low, j);
+    }
+    return evaluated + finish(q, w, best, idx_out, dist_out);
   }
 };
 
@@ -286,14 +337,22 @@ int feature_kind(Metric m) {
 
 }  // namespace
 
+// Query batches of at least this many go to the dense stage (blocks of kBlock
+// queries: one GEMM each, then two scans of the bounds per query); fewer, to the
+// kd-tree. bench/knn_bench.cpp compares the two (bench/README.md).
+constexpr std::size_t kDenseMin = 64, kBlock = 32;
+
 struct KnnIndex::Impl {
   Skeleton s;
   RowMatrixXd db;
   Metric metric;
-  std::vector<int> cols;  // feature columns that vary over the database
-  RowMatrixXd feat;       // database features (those columns)
+  std::vector<int> cols;   // feature columns that vary over the database
+  Eigen::RowVectorXd mean; // of those columns (features are centred: smaller rounding in the dense stage)
+  RowMatrixXd feat;        // database features
+  Eigen::VectorXd fnorm;   // their squared norms
   Dataset data{feat};
-  std::unique_ptr<Tree> tree;
+  mutable std::once_flag tree_once;
+  mutable std::unique_ptr<Tree> tree;
 
   Impl(const Skeleton& sk, const Eigen::Ref<const RowMatrixXd>& database, Metric m) : s(sk), db(database), metric(m) {
     if (db.rows() >= static_cast<Eigen::Index>(std::numeric_limits<Index>::max()))
@@ -302,9 +361,17 @@ struct KnnIndex::Impl {
     const RowMatrixXd all = bound_features(s, metric, db);
     cols = varying_columns(all, nullptr);
     feat = select_columns(all, cols);
-    tree = std::make_unique<Tree>(static_cast<int>(cols.size()), data, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    mean = feat.rows() > 0 ? Eigen::RowVectorXd(feat.colwise().mean()) : Eigen::RowVectorXd::Zero(feat.cols());
+    feat.rowwise() -= mean;
+    fnorm = feat.rowwise().squaredNorm();
   }
 
+  const Tree& kd_tree() const {
+    std::call_once(tree_once, [&] {
+      tree = std::make_unique<Tree>(static_cast<int>(cols.size()), data, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    });
+    return *tree;
+  }
   KnnResult run(const Eigen::Ref<const RowMatrixXd>& queries, bool graph, KnnOptions o) const {
     if (feature_kind(o.metric) != feature_kind(metric))
       throw UsageError(std::string("knn: an index for ") + std::string(metric_name(metric)) + " cannot search by " +
@@ -342,10 +409,18 @@ struct KnnIndex::Impl {
 
     // Query features: the database's varying columns (a column constant over the
     // database but not the queries is left out: the bound only gets weaker).
-    const RowMatrixXd qf = graph ? RowMatrixXd() : select_columns(bound_features(s, metric, queries), cols);
+    RowMatrixXd qf;
+    if (!graph) {
+      qf = select_columns(bound_features(s, metric, queries), cols);
+      qf.rowwise() -= mean;
+    }
     const Exclusion ex{o, graph};
-    const Search search{s,  db, queries, graph ? feat : qf, *tree, ex, po, static_cast<std::size_t>(o.k),
-                        o.metric == Metric::Geodesic ? std::size_t{1} : std::size_t{8}};
+    const bool dense = nq >= kDenseMin;
+    const Search search{s,  db, queries, feat, fnorm, graph ? feat : qf, dense ? nullptr : &kd_tree(), ex, po,
+                        static_cast<std::size_t>(o.k), o.metric == Metric::Geodesic ? std::size_t{1} : std::size_t{8}};
+    // Tasks: blocks of kBlock queries (dense) or single queries (kd-tree), fixed
+    // whatever the thread count.
+    const std::size_t block = dense ? kBlock : 1, tasks = (nq + block - 1) / block;
 
     // Queries are tasks from a shared counter (as run_tasks in src/measures).
     using clock = std::chrono::steady_clock;
@@ -354,7 +429,7 @@ struct KnnIndex::Impl {
     std::exception_ptr error;
     if (o.progress) o.progress(0, nq);
     const int threads = static_cast<int>(
-        std::min<std::size_t>(static_cast<std::size_t>(o.threads > 0 ? o.threads : omp_get_max_threads()), nq));
+        std::min<std::size_t>(static_cast<std::size_t>(o.threads > 0 ? o.threads : omp_get_max_threads()), tasks));
 #pragma omp parallel num_threads(threads)
     {
       try {
@@ -363,11 +438,22 @@ struct KnnIndex::Impl {
         auto last = clock::now();
         std::size_t mine = 0;
         while (!stop.load(std::memory_order_relaxed)) {
-          const std::size_t q = next.fetch_add(1, std::memory_order_relaxed);
-          if (q >= nq) break;
-          mine += search.run(q, w, r.indices.row(static_cast<Eigen::Index>(q)).data(),
-                             r.distances.row(static_cast<Eigen::Index>(q)).data());
-          const std::size_t now_done = done.fetch_add(1, std::memory_order_relaxed) + 1;
+          const std::size_t t = next.fetch_add(1, std::memory_order_relaxed);
+          if (t >= tasks) break;
+          const std::size_t q0 = t * block, q1 = std::min(nq, q0 + block);
+          auto idx = [&](std::size_t q) { return r.indices.row(static_cast<Eigen::Index>(q)).data(); };
+          auto dist = [&](std::size_t q) { return r.distances.row(static_cast<Eigen::Index>(q)).data(); };
+          if (dense) {
+            const RowMatrixXd& qsrc = graph ? feat : qf;
+            w.G.resize(feat.rows(), static_cast<Eigen::Index>(q1 - q0));
+            w.G.noalias() = feat * qsrc.middleRows(static_cast<Eigen::Index>(q0),
+                                                   static_cast<Eigen::Index>(q1 - q0)).transpose();
+            for (std::size_t q = q0; q < q1; ++q)
+              mine += search.run_dense(q, w.G.col(static_cast<Eigen::Index>(q - q0)).data(), w, idx(q), dist(q));
+          } else {
+            mine += search.run_tree(q0, w, idx(q0), dist(q0));
+          }
+          const std::size_t now_done = done.fetch_add(q1 - q0, std::memory_order_relaxed) + (q1 - q0);
           if (reporter) {
             const auto now = clock::now();
             if (now - last >= std::chrono::milliseconds(100)) {
