@@ -33,6 +33,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <Eigen/Eigenvalues>
 #include <nanoflann.hpp>
 #include <string>
 #include <utility>
@@ -208,8 +209,10 @@ struct Search {
   const RowMatrixXd& db;
   Eigen::Ref<const RowMatrixXd> queries;
   const RowMatrixXd& feat;   // database features (centred, kept columns)
-  const Eigen::VectorXd& fnorm;  // their squared norms
+  const Eigen::VectorXd& pnorm;  // squared norms of their projections (dense stage)
+  double max_pnorm;
   const RowMatrixXd& qfeat;  // query features (the same columns and centre)
+  const RowMatrixXd& qproj;  // their projections (dense stage)
   const Tree* tree;          // kd-tree stage, or null: dense stage
   const Exclusion& ex;
   PairwiseOptions po;        // one thread
@@ -273,40 +276,67 @@ struct Search {
     return evaluated + finish(q, w, best, idx_out, dist_out);
   }
 
-  // Dense stage: g = query q's column of G = X·Qᵀ, so the squared bound to row j
-  // is fnorm[j] + ‖q‖² − 2g[j], with a rounding error below 1e-12·(fnorm[j] + ‖q‖²)
-  // (sums of ~100 products of centred features err by ~1e-14 of that), which
-  // the candidates' values subtract: they stay lower bounds.
-  std::size_t run_dense(std::size_t q, const double* g, Work& w, std::int64_t* idx_out, double* dist_out) const {
-    const double qn = qfeat.row(static_cast<Eigen::Index>(q)).squaredNorm();
-    const Index n = static_cast<Index>(feat.rows());
-    // The k smallest (bound², row), a max-heap on w.first.
+  // Dense stage, on the projection of the features onto their first principal
+  // axes (an orthogonal projection: ‖P(x − y)‖ ≤ ‖x − y‖, a lower bound of the
+  // bound). g = query q's column of G = Xp·Qpᵀ, turned in place into the squared
+  // projected distances pn[j] + ‖qp‖² − 2g[j]. Their rounding error is below
+  // 1e-12·(max pn + ‖qp‖²) (sums of ~30 products of centred values err by ~1e-15
+  // of that), which the candidate test allows for. A candidate then gets its full
+  // bound by direct differences before the measure is evaluated.
+  std::size_t run_dense(std::size_t q, double* g, Work& w, std::int64_t* idx_out, double* dist_out) const {
+    const Eigen::Index n = feat.rows();
+    const double qn = qproj.row(static_cast<Eigen::Index>(q)).squaredNorm();
+    for (Eigen::Index j = 0; j < n; ++j) g[j] = pnorm[j] + qn - 2 * g[j];
+    // The k smallest (projected bound², row), a max-heap on w.first: rows come
+    // in increasing order, so a tie never displaces a heap entry.
     auto& h = w.first;
     h.clear();
-    for (Index j = 0; j < n; ++j) {
-      const double d2 = fnorm[j] + qn - 2 * g[j];
-      if (h.size() == k && !(Cand{d2, j} < h.front())) continue;
-      if (ex(q, j)) continue;
-      if (h.size() == k) {
-        std::pop_heap(h.begin(), h.end());
-        h.back() = {d2, j};
-      } else {
-        h.emplace_back(d2, j);
-      }
-      std::push_heap(h.begin(), h.end());
-    }
+    Index j = 0;
+    for (; j < n && h.size() < k; ++j)
+      if (!ex(q, j)) h.emplace_back(g[j], j);
     if (h.size() < k) too_few(q, h.size());
+    std::make_heap(h.begin(), h.end());
+    double top = h.front().first;
+    auto offer = [&](Index r) {
+      if (!(g[r] < top) || ex(q, r)) return;
+      std::pop_heap(h.begin(), h.end());
+      h.back() = {g[r], r};
+      std::push_heap(h.begin(), h.end());
+      top = h.front().first;
+    };
+    // Blocks of 8 with one vectorised test each: after the first rows, few pass.
+    for (; j < n && j % 8 != 0; ++j) offer(j);
+    for (; j + 8 <= n; j += 8) {
+      bool any = false;
+      for (int i = 0; i < 8; ++i) any |= g[j + i] < top;
+      if (any)
+        for (int i = 0; i < 8; ++i) offer(j + static_cast<Index>(i));
+    }
+    for (; j < n; ++j) offer(j);
     Best best{k, {}};
     w.chunk_rows.clear();
     for (const Cand& c : h) w.chunk_rows.push_back(c.second);
     std::size_t evaluated = evaluate(w, q, w.chunk_rows.data(), w.chunk_rows.size(), best);
     const double limit = threshold_sq(best.kth());
+    const double plimit = (limit + 1e-12 * (max_pnorm + qn)) * (1 + 1e-9);
+    const double* x = qfeat.row(static_cast<Eigen::Index>(q)).data();
+    const Eigen::Index m = feat.cols();
     w.cands.clear();
-    for (Index j = 0; j < n; ++j) {
-      const double d2 = fnorm[j] + qn - 2 * g[j];
-      const double low = d2 - 1e-12 * (fnorm[j] + qn);  // ≤ the exact squared bound
-      if (low <= limit && !ex(q, j)) w.cands.emplace_back(low, j);
+    auto check = [&](Eigen::Index r) {
+      if (!(g[r] <= plimit) || ex(q, static_cast<Index>(r))) return;
+      const double* y = feat.row(r).data();
+      double d2 = 0;
+      for (Eigen::Index c = 0; c < m; ++c) d2 += (x[c] - y[c]) * (x[c] - y[c]);
+      if (d2 <= limit) w.cands.emplace_back(d2, static_cast<Index>(r));
+    };
+    Eigen::Index r = 0;
+    for (; r + 8 <= n; r += 8) {
+      bool any = false;
+      for (int i = 0; i < 8; ++i) any |= g[r + i] <= plimit;
+      if (any)
+        for (int i = 0; i < 8; ++i) check(r + i);
     }
+    for (; r < n; ++r) check(r);
     return evaluated + finish(q, w, best, idx_out, dist_out);
   }
 };
@@ -340,7 +370,8 @@ int feature_kind(Metric m) {
 // Query batches of at least this many go to the dense stage (blocks of kBlock
 // queries: one GEMM each, then two scans of the bounds per query); fewer, to the
 // kd-tree. bench/knn_bench.cpp compares the two (bench/README.md).
-constexpr std::size_t kDenseMin = 64, kBlock = 32;
+constexpr std::size_t kDenseMin = 64, kBlock = 64;
+constexpr Eigen::Index kAxes = 24;  // principal axes of the dense stage
 
 struct KnnIndex::Impl {
   Skeleton s;
@@ -349,7 +380,10 @@ struct KnnIndex::Impl {
   std::vector<int> cols;   // feature columns that vary over the database
   Eigen::RowVectorXd mean; // of those columns (features are centred: smaller rounding in the dense stage)
   RowMatrixXd feat;        // database features
-  Eigen::VectorXd fnorm;   // their squared norms
+  Eigen::MatrixXd axes;    // first principal axes of feat (orthonormal columns)
+  RowMatrixXd proj;        // feat·axes
+  Eigen::VectorXd pnorm;   // squared norms of proj's rows
+  double max_pnorm = 0;
   Dataset data{feat};
   mutable std::once_flag tree_once;
   mutable std::unique_ptr<Tree> tree;
@@ -363,7 +397,14 @@ struct KnnIndex::Impl {
     feat = select_columns(all, cols);
     mean = feat.rows() > 0 ? Eigen::RowVectorXd(feat.colwise().mean()) : Eigen::RowVectorXd::Zero(feat.cols());
     feat.rowwise() -= mean;
-    fnorm = feat.rowwise().squaredNorm();
+    // Principal axes: eigenvectors of the scatter matrix, largest first.
+    const Eigen::Index keep = std::min<Eigen::Index>(feat.cols(), kAxes);
+    const Eigen::MatrixXd scatter = feat.transpose() * feat;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scatter);
+    axes = eig.eigenvectors().rightCols(keep).rowwise().reverse();
+    proj = feat * axes;
+    pnorm = proj.rowwise().squaredNorm();
+    max_pnorm = pnorm.size() > 0 ? pnorm.maxCoeff() : 0.0;
   }
 
   const Tree& kd_tree() const {
@@ -409,14 +450,16 @@ struct KnnIndex::Impl {
 
     // Query features: the database's varying columns (a column constant over the
     // database but not the queries is left out: the bound only gets weaker).
-    RowMatrixXd qf;
+    RowMatrixXd qf, qp;
     if (!graph) {
       qf = select_columns(bound_features(s, metric, queries), cols);
       qf.rowwise() -= mean;
+      qp = qf * axes;
     }
     const Exclusion ex{o, graph};
     const bool dense = nq >= kDenseMin;
-    const Search search{s,  db, queries, feat, fnorm, graph ? feat : qf, dense ? nullptr : &kd_tree(), ex, po,
+    const Search search{s,  db, queries, feat, pnorm, max_pnorm, graph ? feat : qf, graph ? proj : qp,
+                        dense ? nullptr : &kd_tree(), ex, po,
                         static_cast<std::size_t>(o.k), o.metric == Metric::Geodesic ? std::size_t{1} : std::size_t{8}};
     // Tasks: blocks of kBlock queries (dense) or single queries (kd-tree), fixed
     // whatever the thread count.
@@ -444,9 +487,9 @@ struct KnnIndex::Impl {
           auto idx = [&](std::size_t q) { return r.indices.row(static_cast<Eigen::Index>(q)).data(); };
           auto dist = [&](std::size_t q) { return r.distances.row(static_cast<Eigen::Index>(q)).data(); };
           if (dense) {
-            const RowMatrixXd& qsrc = graph ? feat : qf;
+            const RowMatrixXd& qsrc = graph ? proj : qp;
             w.G.resize(feat.rows(), static_cast<Eigen::Index>(q1 - q0));
-            w.G.noalias() = feat * qsrc.middleRows(static_cast<Eigen::Index>(q0),
+            w.G.noalias() = proj * qsrc.middleRows(static_cast<Eigen::Index>(q0),
                                                    static_cast<Eigen::Index>(q1 - q0)).transpose();
             for (std::size_t q = q0; q < q1; ++q)
               mine += search.run_dense(q, w.G.col(static_cast<Eigen::Index>(q - q0)).data(), w, idx(q), dist(q));
