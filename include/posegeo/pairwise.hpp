@@ -3,7 +3,9 @@
 // thread count.
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <memory>
 
 #include "posegeo/measures.hpp"
 #include "posegeo/motion.hpp"
@@ -46,5 +48,24 @@ void pairwise_distances_into(const Skeleton& s, const Eigen::Ref<const RowMatrix
 void cross_distances_into(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& a,
                           const Eigen::Ref<const RowMatrixXd>& b, Eigen::Ref<Eigen::MatrixXd> out,
                           const PairwiseOptions& options = {});
+
+// Distances of chosen pairs (row i of `a`, row j of `b`), each the same bits as
+// entry (i, j) of cross_distances(a, b) — and of pairwise_distances where a and b
+// are the same rows — for callers that evaluate a few pairs at a time (k-NN
+// search): the per-pose tables are built once, so a pair costs what it costs in
+// the matrix. Keeps views of `a` and `b`: they must outlive it. Arguments are
+// checked as cross_distances checks them (options.threads is not used).
+class PairDistances {
+ public:
+  PairDistances(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& a, const Eigen::Ref<const RowMatrixXd>& b,
+                const PairwiseOptions& options);
+  ~PairDistances();
+  // out[i] = d(a_{rows[i]}, b_col), i < m; one thread; may be called from several threads at once.
+  void evaluate(const std::int64_t* rows, std::size_t m, std::int64_t col, double* out) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace posegeo

@@ -2,6 +2,7 @@
 #include "line_kernel.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <cmath>
 #include <optional>
 #include <vector>
@@ -232,6 +233,27 @@ struct PoseTables {
   ScratchBuffer f_t;         // [3·moving][pose]
   ScratchBuffer cs_r, f_r;   // [pose][dof][cos, sin], [pose][3·moving]
 
+  // Rows rows[0..m) of `src` (m ≤ W) as the lanes of one group, copied bit for bit
+  // (lanes past m repeat the last); `th` holds those poses (for lex_less).
+  PoseTables(const PoseTables& src, const Rows& th, const std::int64_t* rows, int m)
+      : theta(th),
+        poses(m),
+        ld(W),
+        dofs(src.dofs),
+        fdims(src.fdims),
+        th_t(dofs * W),
+        cs_t(2 * dofs * W),
+        f_t(fdims * W),
+        cs_r(0),
+        f_r(0) {
+    for (int l = 0; l < W; ++l) {
+      const std::ptrdiff_t r = rows[std::min(l, m - 1)];
+      for (int k = 0; k < dofs; ++k) th_t[k * W + l] = src.th_t[k * src.ld + r];
+      for (int k = 0; k < 2 * dofs; ++k) cs_t[k * W + l] = src.cs_t[k * src.ld + r];
+      for (int k = 0; k < fdims; ++k) f_t[k * W + l] = src.f_t[k * src.ld + r];
+    }
+  }
+
   PoseTables(const LinePlan& p, const Rows& th, Work& w)
       : theta(th),
         poses(th.rows()),
@@ -333,6 +355,36 @@ struct PoseTables {
 }
 
 }  // namespace
+
+struct LinePairTables {
+  LinePlan plan;
+  Rows a, b;
+  std::unique_ptr<PoseTables> ta, tb;
+  LinePairTables(const Skeleton& s, const Rows& ra, const Rows& rb) : plan(make_line_plan(s)), a(ra), b(rb) {
+    Work w0(plan);
+    ta = std::make_unique<PoseTables>(plan, a, w0);
+    tb = std::make_unique<PoseTables>(plan, b, w0);
+  }
+};
+
+std::shared_ptr<const LinePairTables> make_line_pair_tables(const Skeleton& s, const Rows& a, const Rows& b) {
+  return std::make_shared<const LinePairTables>(s, a, b);
+}
+
+void line_pair_distances(const LinePairTables& t, const std::int64_t* rows, std::size_t m, std::ptrdiff_t col,
+                         int segments, double* out) {
+  if (m == 0) return;
+  Work w(t.plan);
+  RowMatrixXd th(W, t.a.cols());
+  for (std::size_t g = 0; g < m; g += W) {
+    const int n = static_cast<int>(std::min<std::size_t>(W, m - g));
+    for (int l = 0; l < n; ++l) th.row(l) = t.a.row(rows[g + l]);
+    const Rows thr(th.topRows(n));
+    const PoseTables L(*t.ta, thr, rows + g, n);
+    const vd v = line_group(t.plan, w, L, 0, *t.tb, col, segments);
+    for (int l = 0; l < n; ++l) out[g + l] = v[l];
+  }
+}
 
 void line_distances(const Skeleton& s, const Rows& a, const Rows* b, int segments, const KernelRun& run) {
   const Shape sh{a.rows(), b ? b->rows() : a.rows(), b == nullptr, run.out};

@@ -19,8 +19,10 @@
 // any lane, group or thread.
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "posegeo/motion.hpp"
 #include "posegeo/skeleton.hpp"
 
 namespace posegeo::detail {
@@ -60,5 +62,17 @@ struct LineFlops {
   double per_pair(int segments) const { return setup + (segments - 1) * point + last; }
 };
 LineFlops line_flops(const LinePlan& plan);
+
+// Chosen pairs (for PairDistances, pairwise.hpp): the per-pose tables of `a` and
+// `b` built once (the matrix's own tables, so the same bits), then any pairs
+// (a row, b col) evaluated in lane groups of gathered rows by the matrix's kernel.
+// The tables keep references to `a` and `b` (Eigen::Ref views of the caller's matrices).
+struct LinePairTables;
+std::shared_ptr<const LinePairTables> make_line_pair_tables(const Skeleton& s,
+                                                            const Eigen::Ref<const RowMatrixXd>& a,
+                                                            const Eigen::Ref<const RowMatrixXd>& b);
+// out[i] = geodesic-approx(a_{rows[i]}, b_col) with N = segments; thread-safe.
+void line_pair_distances(const LinePairTables& t, const std::int64_t* rows, std::size_t m, std::ptrdiff_t col,
+                         int segments, double* out);
 
 }  // namespace posegeo::detail

@@ -7,6 +7,7 @@
 
 #include "measure_checks.hpp"
 #include "pairwise_kernels.hpp"
+#include "line_kernel.hpp"
 #include "pairwise_scratch.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/kinematics.hpp"
@@ -78,6 +79,44 @@ void cross_distances_into(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>
   check_poses(s, b, "poses b");
   check_out(out, a.rows(), b.rows());
   compute(s, a, &b, out, options);
+}
+
+struct PairDistances::Impl {
+  const Skeleton& s;
+  detail::Rows a, b;
+  PairwiseOptions o;
+  std::shared_ptr<const detail::LinePairTables> line;  // geodesic-approx
+};
+
+PairDistances::PairDistances(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& a,
+                             const Eigen::Ref<const RowMatrixXd>& b, const PairwiseOptions& options)
+    : impl_(new Impl{s, a, b, options, nullptr}) {
+  check_options(options);
+  check_poses(s, a, "poses a");
+  check_poses(s, b, "poses b");
+  impl_->o.threads = 1;
+  impl_->o.progress = {};
+  if (options.metric == Metric::GeodesicApprox) impl_->line = detail::make_line_pair_tables(s, a, b);
+}
+
+PairDistances::~PairDistances() = default;
+
+void PairDistances::evaluate(const std::int64_t* rows, std::size_t m, std::int64_t col, double* out) const {
+  const Impl& p = *impl_;
+  if (col < 0 || col >= p.b.rows()) throw UsageError("PairDistances: column " + std::to_string(col) + " out of range");
+  for (std::size_t i = 0; i < m; ++i)
+    if (rows[i] < 0 || rows[i] >= p.a.rows())
+      throw UsageError("PairDistances: row " + std::to_string(rows[i]) + " out of range");
+  if (m == 0) return;
+  if (p.line) return detail::line_pair_distances(*p.line, rows, m, col, p.o.segments, out);
+  // The other measures: the matrix code on the gathered rows (their per-call
+  // set-up is small beside the measure, or, for the geodesic, nothing).
+  RowMatrixXd ga(static_cast<Eigen::Index>(m), p.a.cols());
+  for (std::size_t i = 0; i < m; ++i) ga.row(static_cast<Eigen::Index>(i)) = p.a.row(rows[i]);
+  Eigen::MatrixXd d(static_cast<Eigen::Index>(m), 1);
+  const detail::Rows one(p.b.middleRows(col, 1));
+  compute(p.s, ga, &one, d, p.o);
+  for (std::size_t i = 0; i < m; ++i) out[i] = d(static_cast<Eigen::Index>(i), 0);
 }
 
 Eigen::MatrixXd pairwise_distances(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas,

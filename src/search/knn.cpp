@@ -200,6 +200,8 @@ struct Best {
 struct Work {
   std::vector<Cand> first, cands;
   std::vector<Index> chunk_rows, done;
+  std::vector<std::int64_t> rows64;
+  std::vector<double> vals;
   RowMatrixXd chunk, qblock;
   Eigen::MatrixXd out, G;  // G: n × block, X·Qᵀ (dense stage)
 };
@@ -215,17 +217,16 @@ struct Search {
   const RowMatrixXd& qproj;  // their projections (dense stage)
   const Tree* tree;          // kd-tree stage, or null: dense stage
   const Exclusion& ex;
-  PairwiseOptions po;        // one thread
+  const PairDistances& pairs;  // the measure, the matrix's bits
   std::size_t k;
   std::size_t chunk_size;    // candidates per evaluation after the first k
 
   // D(db rows, query q) into best; returns the evaluations.
   std::size_t evaluate(Work& w, std::size_t q, const Index* rows, std::size_t m, Best& best) const {
-    w.chunk.resize(static_cast<Eigen::Index>(m), db.cols());
-    for (std::size_t i = 0; i < m; ++i) w.chunk.row(static_cast<Eigen::Index>(i)) = db.row(rows[i]);
-    w.out.resize(static_cast<Eigen::Index>(m), 1);
-    cross_distances_into(s, w.chunk, queries.row(static_cast<Eigen::Index>(q)), w.out, po);
-    for (std::size_t i = 0; i < m; ++i) best.add(w.out(static_cast<Eigen::Index>(i), 0), rows[i]);
+    w.rows64.assign(rows, rows + m);
+    w.vals.resize(m);
+    pairs.evaluate(w.rows64.data(), m, static_cast<std::int64_t>(q), w.vals.data());
+    for (std::size_t i = 0; i < m; ++i) best.add(w.vals[i], rows[i]);
     return m;
   }
 
@@ -239,16 +240,19 @@ struct Search {
   // increasing bound order until the next bound exceeds the k-th best distance.
   std::size_t finish(std::size_t q, Work& w, Best& best, std::int64_t* idx_out, double* dist_out) const {
     std::size_t evaluated = 0;
-    std::sort(w.cands.begin(), w.cands.end());
+    // A min-heap: only the candidates actually evaluated are ordered.
+    const auto later = [](const Cand& x, const Cand& y) { return y < x; };
+    std::make_heap(w.cands.begin(), w.cands.end(), later);
     w.done.clear();
     for (const Cand& c : w.first) w.done.push_back(c.second);
     std::sort(w.done.begin(), w.done.end());
-    std::size_t pos = 0;
     while (true) {
       const double limit = threshold_sq(best.kth());
       w.chunk_rows.clear();
-      while (pos < w.cands.size() && w.chunk_rows.size() < chunk_size && w.cands[pos].first <= limit) {
-        const Index j = w.cands[pos++].second;
+      while (!w.cands.empty() && w.chunk_rows.size() < chunk_size && w.cands.front().first <= limit) {
+        const Index j = w.cands.front().second;
+        std::pop_heap(w.cands.begin(), w.cands.end(), later);
+        w.cands.pop_back();
         if (!std::binary_search(w.done.begin(), w.done.end(), j)) w.chunk_rows.push_back(j);
       }
       if (w.chunk_rows.empty()) break;
@@ -287,12 +291,13 @@ struct Search {
     const Eigen::Index n = feat.rows();
     const double qn = qproj.row(static_cast<Eigen::Index>(q)).squaredNorm();
     for (Eigen::Index j = 0; j < n; ++j) g[j] = pnorm[j] + qn - 2 * g[j];
-    // The k smallest (projected bound², row), a max-heap on w.first: rows come
+    // The 4k smallest (projected bound², row), a max-heap on w.first: rows come
     // in increasing order, so a tie never displaces a heap entry.
     auto& h = w.first;
     h.clear();
     Index j = 0;
-    for (; j < n && h.size() < k; ++j)
+    const std::size_t k0 = std::min<std::size_t>(4 * k, static_cast<std::size_t>(n));
+    for (; j < n && h.size() < k0; ++j)
       if (!ex(q, j)) h.emplace_back(g[j], j);
     if (h.size() < k) too_few(q, h.size());
     std::make_heap(h.begin(), h.end());
@@ -313,20 +318,28 @@ struct Search {
         for (int i = 0; i < 8; ++i) offer(j + static_cast<Index>(i));
     }
     for (; j < n; ++j) offer(j);
+    // Of these, the k with the smallest full bounds are evaluated first.
+    const double* x = qfeat.row(static_cast<Eigen::Index>(q)).data();
+    const Eigen::Index m = feat.cols();
+    auto full = [&](Index r) {
+      const double* y = feat.row(r).data();
+      double d2 = 0;
+      for (Eigen::Index c = 0; c < m; ++c) d2 += (x[c] - y[c]) * (x[c] - y[c]);
+      return d2;
+    };
+    for (Cand& c : h) c.first = full(c.second);
+    std::sort(h.begin(), h.end());
+    h.resize(k);
     Best best{k, {}};
     w.chunk_rows.clear();
     for (const Cand& c : h) w.chunk_rows.push_back(c.second);
     std::size_t evaluated = evaluate(w, q, w.chunk_rows.data(), w.chunk_rows.size(), best);
     const double limit = threshold_sq(best.kth());
     const double plimit = (limit + 1e-12 * (max_pnorm + qn)) * (1 + 1e-9);
-    const double* x = qfeat.row(static_cast<Eigen::Index>(q)).data();
-    const Eigen::Index m = feat.cols();
     w.cands.clear();
     auto check = [&](Eigen::Index r) {
       if (!(g[r] <= plimit) || ex(q, static_cast<Index>(r))) return;
-      const double* y = feat.row(r).data();
-      double d2 = 0;
-      for (Eigen::Index c = 0; c < m; ++c) d2 += (x[c] - y[c]) * (x[c] - y[c]);
+      const double d2 = full(static_cast<Index>(r));
       if (d2 <= limit) w.cands.emplace_back(d2, static_cast<Index>(r));
     };
     Eigen::Index r = 0;
@@ -458,8 +471,9 @@ struct KnnIndex::Impl {
     }
     const Exclusion ex{o, graph};
     const bool dense = nq >= kDenseMin;
+    const PairDistances pair_distances(s, db, queries, po);
     const Search search{s,  db, queries, feat, pnorm, max_pnorm, graph ? feat : qf, graph ? proj : qp,
-                        dense ? nullptr : &kd_tree(), ex, po,
+                        dense ? nullptr : &kd_tree(), ex, pair_distances,
                         static_cast<std::size_t>(o.k), o.metric == Metric::Geodesic ? std::size_t{1} : std::size_t{8}};
     // Tasks: blocks of kBlock queries (dense) or single queries (kd-tree), fixed
     // whatever the thread count.
