@@ -246,11 +246,15 @@ struct PoseTables {
         f_t(fdims * W),
         cs_r(0),
         f_r(0) {
+    // From the row layouts (contiguous per pose; the same values as the lanes').
     for (int l = 0; l < W; ++l) {
       const std::ptrdiff_t r = rows[std::min(l, m - 1)];
-      for (int k = 0; k < dofs; ++k) th_t[k * W + l] = src.th_t[k * src.ld + r];
-      for (int k = 0; k < 2 * dofs; ++k) cs_t[k * W + l] = src.cs_t[k * src.ld + r];
-      for (int k = 0; k < fdims; ++k) f_t[k * W + l] = src.f_t[k * src.ld + r];
+      const double* th = src.theta.data() + r * src.theta.outerStride();
+      const double* cs = &src.cs_r[r * 2 * dofs];
+      const double* f = &src.f_r[r * fdims];
+      for (int k = 0; k < dofs; ++k) th_t[k * W + l] = th[k];
+      for (int k = 0; k < 2 * dofs; ++k) cs_t[k * W + l] = cs[k];
+      for (int k = 0; k < fdims; ++k) f_t[k * W + l] = f[k];
     }
   }
 
@@ -374,7 +378,14 @@ std::shared_ptr<const LinePairTables> make_line_pair_tables(const Skeleton& s, c
 void line_pair_distances(const LinePairTables& t, const std::int64_t* rows, std::size_t m, std::ptrdiff_t col,
                          int segments, double* out) {
   if (m == 0) return;
-  Work w(t.plan);
+  // One Work per thread and tables, reused across calls (as run_tasks reuses it across tasks).
+  thread_local const LinePairTables* owner = nullptr;
+  thread_local std::unique_ptr<Work> cached;
+  if (owner != &t || !cached) {
+    cached = std::make_unique<Work>(t.plan);
+    owner = &t;
+  }
+  Work& w = *cached;
   RowMatrixXd th(W, t.a.cols());
   for (std::size_t g = 0; g < m; g += W) {
     const int n = static_cast<int>(std::min<std::size_t>(W, m - g));

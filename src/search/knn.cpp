@@ -49,6 +49,7 @@ namespace {
 using Index = std::uint32_t;
 
 constexpr double kRelSlack = 1e-8, kAbsSlack = 1e-10;
+constexpr double kFloatMargin = 2e-5;  // the float stage's error allowance (run_dense)
 
 // The largest squared bound a row may have and still need its distance evaluated.
 double threshold_sq(double r) {
@@ -201,9 +202,10 @@ struct Work {
   std::vector<Cand> first, cands;
   std::vector<Index> chunk_rows, done;
   std::vector<std::int64_t> rows64;
-  std::vector<double> vals;
+  std::vector<double> vals, g;
   RowMatrixXd chunk, qblock;
-  Eigen::MatrixXd out, G;  // G: n × block, X·Qᵀ (dense stage)
+  Eigen::MatrixXd out;
+  Eigen::MatrixXf G;  // n × block, Xp·Qpᵀ in float (dense stage)
 };
 
 struct Search {
@@ -282,15 +284,19 @@ struct Search {
 
   // Dense stage, on the projection of the features onto their first principal
   // axes (an orthogonal projection: ‖P(x − y)‖ ≤ ‖x − y‖, a lower bound of the
-  // bound). g = query q's column of G = Xp·Qpᵀ, turned in place into the squared
-  // projected distances pn[j] + ‖qp‖² − 2g[j]. Their rounding error is below
-  // 1e-12·(max pn + ‖qp‖²) (sums of ~30 products of centred values err by ~1e-15
-  // of that), which the candidate test allows for. A candidate then gets its full
-  // bound by direct differences before the measure is evaluated.
-  std::size_t run_dense(std::size_t q, double* g, Work& w, std::int64_t* idx_out, double* dist_out) const {
+  // bound), in float: gf = query q's column of G = Xp·Qpᵀ (float GEMM), and
+  // g[j] = pn[j] + ‖qp‖² − 2·gf[j] the squared projected distance of the float
+  // projections. Against the double projections its error is below
+  // kFloatMargin·(max pn + ‖qp‖²) (24 float products err by ≤ 24·2⁻²⁴ ≈ 1.4e-6 of
+  // that, the float inputs by ~1e-7), which the candidate test allows for. A
+  // candidate then gets its full bound in double by direct differences before the
+  // measure is evaluated; the float values only choose and prune.
+  std::size_t run_dense(std::size_t q, const float* gf, Work& w, std::int64_t* idx_out, double* dist_out) const {
     const Eigen::Index n = feat.rows();
-    const double qn = qproj.row(static_cast<Eigen::Index>(q)).squaredNorm();
-    for (Eigen::Index j = 0; j < n; ++j) g[j] = pnorm[j] + qn - 2 * g[j];
+    const double qn = qproj.row(static_cast<Eigen::Index>(q)).cast<float>().cast<double>().squaredNorm();
+    w.g.resize(static_cast<std::size_t>(n));
+    double* g = w.g.data();
+    for (Eigen::Index j = 0; j < n; ++j) g[j] = pnorm[j] + qn - 2 * static_cast<double>(gf[j]);
     // The 4k smallest (projected bound², row), a max-heap on w.first: rows come
     // in increasing order, so a tie never displaces a heap entry.
     auto& h = w.first;
@@ -321,11 +327,15 @@ struct Search {
     // Of these, the k with the smallest full bounds are evaluated first.
     const double* x = qfeat.row(static_cast<Eigen::Index>(q)).data();
     const Eigen::Index m = feat.cols();
+    // Eight partial sums (one vector): any order of the sum is a bound within the slack.
     auto full = [&](Index r) {
       const double* y = feat.row(r).data();
-      double d2 = 0;
-      for (Eigen::Index c = 0; c < m; ++c) d2 += (x[c] - y[c]) * (x[c] - y[c]);
-      return d2;
+      double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+      Eigen::Index c = 0;
+      for (; c + 8 <= m; c += 8)
+        for (int i = 0; i < 8; ++i) acc[i] += (x[c + i] - y[c + i]) * (x[c + i] - y[c + i]);
+      for (int i = 0; c < m; ++c, ++i) acc[i] += (x[c] - y[c]) * (x[c] - y[c]);
+      return ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
     };
     for (Cand& c : h) c.first = full(c.second);
     std::sort(h.begin(), h.end());
@@ -335,7 +345,7 @@ struct Search {
     for (const Cand& c : h) w.chunk_rows.push_back(c.second);
     std::size_t evaluated = evaluate(w, q, w.chunk_rows.data(), w.chunk_rows.size(), best);
     const double limit = threshold_sq(best.kth());
-    const double plimit = (limit + 1e-12 * (max_pnorm + qn)) * (1 + 1e-9);
+    const double plimit = (limit + kFloatMargin * (max_pnorm + qn)) * (1 + 1e-9);
     w.cands.clear();
     auto check = [&](Eigen::Index r) {
       if (!(g[r] <= plimit) || ex(q, static_cast<Index>(r))) return;
@@ -395,6 +405,7 @@ struct KnnIndex::Impl {
   RowMatrixXd feat;        // database features
   Eigen::MatrixXd axes;    // first principal axes of feat (orthonormal columns)
   RowMatrixXd proj;        // feat·axes
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> projf;  // in float, for the GEMM
   Eigen::VectorXd pnorm;   // squared norms of proj's rows
   double max_pnorm = 0;
   Dataset data{feat};
@@ -416,7 +427,8 @@ struct KnnIndex::Impl {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scatter);
     axes = eig.eigenvectors().rightCols(keep).rowwise().reverse();
     proj = feat * axes;
-    pnorm = proj.rowwise().squaredNorm();
+    projf = proj.cast<float>();
+    pnorm = projf.cast<double>().rowwise().squaredNorm();
     max_pnorm = pnorm.size() > 0 ? pnorm.maxCoeff() : 0.0;
   }
 
@@ -469,6 +481,8 @@ struct KnnIndex::Impl {
       qf.rowwise() -= mean;
       qp = qf * axes;
     }
+    const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> qpf =
+        graph ? Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>() : qp.cast<float>();
     const Exclusion ex{o, graph};
     const bool dense = nq >= kDenseMin;
     const PairDistances pair_distances(s, db, queries, po);
@@ -501,9 +515,9 @@ struct KnnIndex::Impl {
           auto idx = [&](std::size_t q) { return r.indices.row(static_cast<Eigen::Index>(q)).data(); };
           auto dist = [&](std::size_t q) { return r.distances.row(static_cast<Eigen::Index>(q)).data(); };
           if (dense) {
-            const RowMatrixXd& qsrc = graph ? proj : qp;
+            const auto& qsrc = graph ? projf : qpf;
             w.G.resize(feat.rows(), static_cast<Eigen::Index>(q1 - q0));
-            w.G.noalias() = proj * qsrc.middleRows(static_cast<Eigen::Index>(q0),
+            w.G.noalias() = projf * qsrc.middleRows(static_cast<Eigen::Index>(q0),
                                                    static_cast<Eigen::Index>(q1 - q0)).transpose();
             for (std::size_t q = q0; q < q1; ++q)
               mine += search.run_dense(q, w.G.col(static_cast<Eigen::Index>(q - q0)).data(), w, idx(q), dist(q));
