@@ -59,6 +59,8 @@ class PairDistances {
  public:
   PairDistances(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& a, const Eigen::Ref<const RowMatrixXd>& b,
                 const PairwiseOptions& options);
+  // The same a and options as `base` (its tables of a shared, not rebuilt), another b.
+  PairDistances(const PairDistances& base, const Eigen::Ref<const RowMatrixXd>& b);
   ~PairDistances();
   // out[i] = d(a_{rows[i]}, b_col), i < m; one thread; may be called from several threads at once.
   void evaluate(const std::int64_t* rows, std::size_t m, std::int64_t col, double* out) const;

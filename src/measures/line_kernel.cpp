@@ -362,17 +362,28 @@ struct PoseTables {
 
 struct LinePairTables {
   LinePlan plan;
-  Rows a, b;
-  std::unique_ptr<PoseTables> ta, tb;
-  LinePairTables(const Skeleton& s, const Rows& ra, const Rows& rb) : plan(make_line_plan(s)), a(ra), b(rb) {
+  std::shared_ptr<const Rows> a;
+  Rows b;
+  std::shared_ptr<const PoseTables> ta;  // shared by tables with the same a
+  std::unique_ptr<PoseTables> tb;
+  LinePairTables(const Skeleton& s, const Rows& ra, const Rows& rb)
+      : plan(make_line_plan(s)), a(std::make_shared<const Rows>(ra)), b(rb) {
     Work w0(plan);
-    ta = std::make_unique<PoseTables>(plan, a, w0);
+    ta = std::make_shared<const PoseTables>(plan, *a, w0);
+    tb = std::make_unique<PoseTables>(plan, b, w0);
+  }
+  LinePairTables(const LinePairTables& base, const Rows& rb) : plan(base.plan), a(base.a), b(rb), ta(base.ta) {
+    Work w0(plan);
     tb = std::make_unique<PoseTables>(plan, b, w0);
   }
 };
 
 std::shared_ptr<const LinePairTables> make_line_pair_tables(const Skeleton& s, const Rows& a, const Rows& b) {
   return std::make_shared<const LinePairTables>(s, a, b);
+}
+
+std::shared_ptr<const LinePairTables> make_line_pair_tables(const LinePairTables& base, const Rows& b) {
+  return std::make_shared<const LinePairTables>(base, b);
 }
 
 void line_pair_distances(const LinePairTables& t, const std::int64_t* rows, std::size_t m, std::ptrdiff_t col,
@@ -386,10 +397,10 @@ void line_pair_distances(const LinePairTables& t, const std::int64_t* rows, std:
     owner = &t;
   }
   Work& w = *cached;
-  RowMatrixXd th(W, t.a.cols());
+  RowMatrixXd th(W, t.a->cols());
   for (std::size_t g = 0; g < m; g += W) {
     const int n = static_cast<int>(std::min<std::size_t>(W, m - g));
-    for (int l = 0; l < n; ++l) th.row(l) = t.a.row(rows[g + l]);
+    for (int l = 0; l < n; ++l) th.row(l) = t.a->row(rows[g + l]);
     const Rows thr(th.topRows(n));
     const PoseTables L(*t.ta, thr, rows + g, n);
     const vd v = line_group(t.plan, w, L, 0, *t.tb, col, segments);

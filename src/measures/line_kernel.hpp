@@ -71,6 +71,9 @@ struct LinePairTables;
 std::shared_ptr<const LinePairTables> make_line_pair_tables(const Skeleton& s,
                                                             const Eigen::Ref<const RowMatrixXd>& a,
                                                             const Eigen::Ref<const RowMatrixXd>& b);
+// The same a (its tables shared with `base`), another b.
+std::shared_ptr<const LinePairTables> make_line_pair_tables(const LinePairTables& base,
+                                                            const Eigen::Ref<const RowMatrixXd>& b);
 // out[i] = geodesic-approx(a_{rows[i]}, b_col) with N = segments; thread-safe.
 void line_pair_distances(const LinePairTables& t, const std::int64_t* rows, std::size_t m, std::ptrdiff_t col,
                          int segments, double* out);

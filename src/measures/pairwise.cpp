@@ -99,6 +99,13 @@ PairDistances::PairDistances(const Skeleton& s, const Eigen::Ref<const RowMatrix
   if (options.metric == Metric::GeodesicApprox) impl_->line = detail::make_line_pair_tables(s, a, b);
 }
 
+PairDistances::PairDistances(const PairDistances& base, const Eigen::Ref<const RowMatrixXd>& b)
+    : impl_(new Impl{base.impl_->s, base.impl_->a, b, base.impl_->o, nullptr}) {
+  check_poses(impl_->s, b, "poses b");
+  if (impl_->a.cols() != b.cols()) throw UsageError("PairDistances: a and b have different widths");
+  if (base.impl_->line) impl_->line = detail::make_line_pair_tables(*base.impl_->line, b);
+}
+
 PairDistances::~PairDistances() = default;
 
 void PairDistances::evaluate(const std::int64_t* rows, std::size_t m, std::int64_t col, double* out) const {

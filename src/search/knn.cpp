@@ -33,6 +33,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <Eigen/Eigenvalues>
 #include <nanoflann.hpp>
 #include <string>
@@ -410,6 +411,9 @@ struct KnnIndex::Impl {
   double max_pnorm = 0;
   Dataset data{feat};
   mutable std::once_flag tree_once;
+  mutable std::mutex pairs_mutex;
+  mutable std::shared_ptr<const PairDistances> pairs_base;  // (db, db) for the last options
+  mutable PairwiseOptions pairs_options;
   mutable std::unique_ptr<Tree> tree;
 
   Impl(const Skeleton& sk, const Eigen::Ref<const RowMatrixXd>& database, Metric m) : s(sk), db(database), metric(m) {
@@ -485,7 +489,20 @@ struct KnnIndex::Impl {
         graph ? Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>() : qp.cast<float>();
     const Exclusion ex{o, graph};
     const bool dense = nq >= kDenseMin;
-    const PairDistances pair_distances(s, db, queries, po);
+    // The database side's tables are built once per index and options.
+    std::shared_ptr<const PairDistances> base;
+    {
+      std::lock_guard<std::mutex> lock(pairs_mutex);
+      if (!pairs_base || pairs_options.metric != po.metric || pairs_options.segments != po.segments ||
+          pairs_options.limits != po.limits) {
+        pairs_base = std::make_shared<const PairDistances>(s, db, db, po);
+        pairs_options = po;
+      }
+      base = pairs_base;
+    }
+    const std::optional<PairDistances> own =
+        graph ? std::nullopt : std::optional<PairDistances>(std::in_place, *base, queries);
+    const PairDistances& pair_distances = graph ? *base : *own;
     const Search search{s,  db, queries, feat, pnorm, max_pnorm, graph ? feat : qf, graph ? proj : qp,
                         dense ? nullptr : &kd_tree(), ex, pair_distances,
                         static_cast<std::size_t>(o.k), o.metric == Metric::Geodesic ? std::size_t{1} : std::size_t{8}};
