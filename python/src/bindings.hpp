@@ -64,5 +64,6 @@ void init_learn(py::module_& m);
 void init_data(py::module_& m);
 void init_load(py::module_& m);
 void init_view(py::module_& m);
+void init_search(py::module_& m);
 
 }  // namespace posegeo::python

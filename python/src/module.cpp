@@ -20,4 +20,5 @@ PYBIND11_MODULE(_posegeo, m) {
   init_data(m);
   init_load(m);
   init_view(m);
+  init_search(m);
 }

@@ -2,6 +2,7 @@
 #include "line_kernel.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <cmath>
 #include <optional>
 #include <vector>
@@ -253,6 +254,31 @@ struct PoseTables {
   ScratchBuffer f_t;         // [3·moving][pose]
   ScratchBuffer cs_r, f_r;   // [pose][dof][cos, sin], [pose][3·moving]
 
+  // Rows rows[0..m) of `src` (m ≤ W) as the lanes of one group, copied bit for bit
+  // (lanes past m repeat the last); `th` holds those poses (for lex_less).
+  PoseTables(const PoseTables& src, const Rows& th, const std::int64_t* rows, int m)
+      : theta(th),
+        poses(m),
+        ld(W),
+        dofs(src.dofs),
+        fdims(src.fdims),
+        th_t(dofs * W),
+        cs_t(2 * dofs * W),
+        f_t(fdims * W),
+        cs_r(0),
+        f_r(0) {
+    // From the row layouts (contiguous per pose; the same values as the lanes').
+    for (int l = 0; l < W; ++l) {
+      const std::ptrdiff_t r = rows[std::min(l, m - 1)];
+      const double* th = src.theta.data() + r * src.theta.outerStride();
+      const double* cs = &src.cs_r[r * 2 * dofs];
+      const double* f = &src.f_r[r * fdims];
+      for (int k = 0; k < dofs; ++k) th_t[k * W + l] = th[k];
+      for (int k = 0; k < 2 * dofs; ++k) cs_t[k * W + l] = cs[k];
+      for (int k = 0; k < fdims; ++k) f_t[k * W + l] = f[k];
+    }
+  }
+
   PoseTables(const LinePlan& p, const Rows& th, Work& w)
       : theta(th),
         poses(th.rows()),
@@ -354,6 +380,54 @@ struct PoseTables {
 }
 
 }  // namespace
+
+struct LinePairTables {
+  LinePlan plan;
+  std::shared_ptr<const Rows> a;
+  Rows b;
+  std::shared_ptr<const PoseTables> ta;  // shared by tables with the same a
+  std::unique_ptr<PoseTables> tb;
+  LinePairTables(const Skeleton& s, const Rows& ra, const Rows& rb)
+      : plan(make_line_plan(s)), a(std::make_shared<const Rows>(ra)), b(rb) {
+    Work w0(plan);
+    ta = std::make_shared<const PoseTables>(plan, *a, w0);
+    tb = std::make_unique<PoseTables>(plan, b, w0);
+  }
+  LinePairTables(const LinePairTables& base, const Rows& rb) : plan(base.plan), a(base.a), b(rb), ta(base.ta) {
+    Work w0(plan);
+    tb = std::make_unique<PoseTables>(plan, b, w0);
+  }
+};
+
+std::shared_ptr<const LinePairTables> make_line_pair_tables(const Skeleton& s, const Rows& a, const Rows& b) {
+  return std::make_shared<const LinePairTables>(s, a, b);
+}
+
+std::shared_ptr<const LinePairTables> make_line_pair_tables(const LinePairTables& base, const Rows& b) {
+  return std::make_shared<const LinePairTables>(base, b);
+}
+
+void line_pair_distances(const LinePairTables& t, const std::int64_t* rows, std::size_t m, std::ptrdiff_t col,
+                         int segments, double* out) {
+  if (m == 0) return;
+  // One Work per thread and tables, reused across calls (as run_tasks reuses it across tasks).
+  thread_local const LinePairTables* owner = nullptr;
+  thread_local std::unique_ptr<Work> cached;
+  if (owner != &t || !cached) {
+    cached = std::make_unique<Work>(t.plan);
+    owner = &t;
+  }
+  Work& w = *cached;
+  RowMatrixXd th(W, t.a->cols());
+  for (std::size_t g = 0; g < m; g += W) {
+    const int n = static_cast<int>(std::min<std::size_t>(W, m - g));
+    for (int l = 0; l < n; ++l) th.row(l) = t.a->row(rows[g + l]);
+    const Rows thr(th.topRows(n));
+    const PoseTables L(*t.ta, thr, rows + g, n);
+    const vd v = line_group(t.plan, w, L, 0, *t.tb, col, segments);
+    for (int l = 0; l < n; ++l) out[g + l] = v[l];
+  }
+}
 
 void line_distances(const Skeleton& s, const Rows& a, const Rows* b, int segments, const KernelRun& run) {
   const Shape sh{a.rows(), b ? b->rows() : a.rows(), b == nullptr, run.out};
