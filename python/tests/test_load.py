@@ -1,0 +1,45 @@
+"""posegeo.load / load_model / load_motion: the library's one loading path,
+checked against the readers called directly and numpy."""
+import os
+
+import numpy as np
+import pytest
+
+import posegeo
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+BVH = os.path.join(HERE, "..", "..", "tests", "data", "bvh")
+
+
+def test_bvh_model_and_motion_match_the_raw_file():
+    path = os.path.join(BVH, "mocapbank_walk.bvh")
+    raw = posegeo.load_bvh(path)
+    model = posegeo.load_model(path)
+    motion = posegeo.load_motion(path)
+    assert model.joints == raw.joints
+    assert motion.theta.shape == (len(raw), model.dofs)
+    # Global FK of the model is the file's own joint positions (BvhMotion.positions).
+    f = len(raw) - 1
+    F = model.fk(motion.theta[f], root=motion.root[f])
+    assert np.allclose(np.asarray(F).reshape(-1, 3), raw.positions(f), rtol=0, atol=1e-9)
+
+
+def test_load_selects_frames_like_the_cli(data_dir):
+    cmu_dir = str(data_dir)
+    files = [f"{cmu_dir}/subjects/16/16_35.amc.gz", f"{cmu_dir}/subjects/02/02_01.amc.gz"]
+    rows = posegeo.load(files, reference=f"{cmu_dir}/subjects/16/16.asf", fps=12)
+    skel16 = posegeo.load_asf(f"{cmu_dir}/subjects/16/16.asf")
+    walk16 = posegeo.load_amc(files[0], skel16)
+    n16 = len(range(0, len(walk16), 10))
+    assert rows.theta.shape[1] == skel16.dofs
+    assert np.array_equal(rows.theta[:n16], walk16.theta[::10])
+    assert list(rows.motion[:n16]) == [0] * n16 and rows.motion[n16] == 1
+    assert np.array_equal(rows.frame[:3], [0, 10, 20])
+    assert np.allclose(rows.time[:3], [0, 10 / 120, 20 / 120])
+    assert rows.trials == ["16_35", "02_01"]
+    last = posegeo.load(files[:1], frames=[-1])
+    assert np.array_equal(last.theta[0], walk16.theta[-1])
+    with pytest.raises(ValueError):
+        posegeo.load(files[:1], fps=500)  # above the source rate
+    with pytest.raises(posegeo.FormatError):
+        posegeo.load([os.path.join(BVH, "mocapbank_walk.bvh"), os.path.join(BVH, "mixamo_freebvh.bvh")])
