@@ -84,30 +84,48 @@ void write_npy(const std::string& path, const Eigen::Ref<const MatrixI64>& m) {
   write_file_atomic(path, npy_bytes(m));
 }
 
-Matrix read_npy(const std::string& path) {
-  const std::string data = read_file(path);
-  auto fail = [&](const std::string& msg) -> Matrix { throw InputError(path, 0, msg); };
-  if (data.size() < 10 || std::memcmp(data.data(), "\x93NUMPY", 6) != 0) return fail("not a .npy file");
+namespace {
+
+// A parsed .npy file: its dtype, order, 2-D shape (1-D as n × 1) and data bytes.
+struct NpyFile {
+  std::string data;
+  std::string_view descr;
+  bool fortran = false;
+  long rows = 0, cols = 0;
+  const char* body = nullptr;
+  std::size_t body_size = 0;
+};
+
+// `widths(descr)` gives the item size of an accepted dtype, 0 for others.
+template <class Widths>
+NpyFile parse_npy(const std::string& path, const char* wanted, Widths widths) {
+  NpyFile f;
+  f.data = read_file(path);
+  const std::string& data = f.data;
+  auto fail = [&](const std::string& msg) { throw InputError(path, 0, msg); };
+  if (data.size() < 10 || std::memcmp(data.data(), "\x93NUMPY", 6) != 0) fail("not a .npy file");
   const int major = static_cast<unsigned char>(data[6]);
   std::size_t hlen = 0, hstart = 0;
   if (major == 1) {
     hlen = static_cast<unsigned char>(data[8]) | (static_cast<std::size_t>(static_cast<unsigned char>(data[9])) << 8);
     hstart = 10;
   } else if (major == 2 || major == 3) {
-    if (data.size() < 12) return fail("truncated .npy header");
+    if (data.size() < 12) fail("truncated .npy header");
     for (int i = 0; i < 4; ++i) hlen |= static_cast<std::size_t>(static_cast<unsigned char>(data[8 + i])) << (8 * i);
     hstart = 12;
   } else {
-    return fail("unsupported .npy version " + std::to_string(major));
+    fail("unsupported .npy version " + std::to_string(major));
   }
-  if (hlen > data.size() - hstart) return fail("truncated .npy header");
+  if (hlen > data.size() - hstart) fail("truncated .npy header");
   const std::string_view dict(data.data() + hstart, hlen);
-  const std::string_view descr = dict_value(dict, "descr");
-  if (descr != "'<f8'" && descr != "\"<f8\"") return fail("only float64 ('<f8') .npy files are read, not " + scan::quote(descr));
+  f.descr = dict_value(dict, "descr");
+  const std::size_t width = widths(f.descr);
+  if (width == 0) fail(std::string("only ") + wanted + " .npy files are read, not " + scan::quote(f.descr));
   const std::string_view fortran = dict_value(dict, "fortran_order");
-  if (fortran != "False" && fortran != "True") return fail("bad fortran_order in .npy header");
+  if (fortran != "False" && fortran != "True") fail("bad fortran_order in .npy header");
+  f.fortran = fortran == "True";
   std::string_view shape = dict_value(dict, "shape");
-  if (shape.size() < 2 || shape.front() != '(' || shape.back() != ')') return fail("bad shape in .npy header");
+  if (shape.size() < 2 || shape.front() != '(' || shape.back() != ')') fail("bad shape in .npy header");
   shape = shape.substr(1, shape.size() - 2);
   std::vector<long> dims;
   std::size_t p = 0;
@@ -116,26 +134,59 @@ Matrix read_npy(const std::string& path) {
     if (p == shape.size()) break;
     long v = -1;
     auto [ptr, ec] = std::from_chars(shape.data() + p, shape.data() + shape.size(), v);
-    if (ec != std::errc() || v < 0) return fail("bad shape in .npy header");
+    if (ec != std::errc() || v < 0) fail("bad shape in .npy header");
     dims.push_back(v);
     p = static_cast<std::size_t>(ptr - shape.data());
   }
-  if (dims.size() > 2) return fail("only 1-D and 2-D .npy arrays are read");
-  const long rows = dims.empty() ? 1 : dims[0];
-  const long cols = dims.size() == 2 ? dims[1] : 1;
-  const std::size_t body = data.size() - hstart - hlen;
-  if (cols != 0 && static_cast<unsigned long>(rows) > body / 8 / static_cast<unsigned long>(cols))
-    return fail("truncated .npy data");
-  if (static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols) * 8 != body)
-    return fail(".npy data size does not match its shape");
-  Matrix m(rows, cols);
-  const char* src = data.data() + hstart + hlen;
-  if (fortran == "False") {
-    if (m.size() > 0) std::memcpy(m.data(), src, body);
-  } else {
-    Eigen::MatrixXd cm(rows, cols);  // copied, as the bytes need not be aligned
-    if (cm.size() > 0) std::memcpy(cm.data(), src, body);
-    m = cm;
+  if (dims.size() > 2) fail("only 1-D and 2-D .npy arrays are read");
+  f.rows = dims.empty() ? 1 : dims[0];
+  f.cols = dims.size() == 2 ? dims[1] : 1;
+  f.body_size = data.size() - hstart - hlen;
+  if (f.cols != 0 && static_cast<unsigned long>(f.rows) > f.body_size / width / static_cast<unsigned long>(f.cols))
+    fail("truncated .npy data");
+  if (static_cast<std::size_t>(f.rows) * static_cast<std::size_t>(f.cols) * width != f.body_size)
+    fail(".npy data size does not match its shape");
+  f.body = data.data() + hstart + hlen;
+  return f;
+}
+
+// Element e of the file in C order, whatever its storage order.
+std::size_t c_order_index(const NpyFile& f, Eigen::Index e) {
+  if (!f.fortran || f.cols == 0) return static_cast<std::size_t>(e);
+  const Eigen::Index r = e / f.cols, c = e % f.cols;
+  return static_cast<std::size_t>(c * f.rows + r);
+}
+
+}  // namespace
+
+Matrix read_npy(const std::string& path) {
+  const NpyFile f = parse_npy(path, "float64 ('<f8')", [](std::string_view d) -> std::size_t {
+    return d == "'<f8'" || d == "\"<f8\"" ? 8 : 0;
+  });
+  Matrix m(f.rows, f.cols);
+  for (Eigen::Index e = 0; e < m.size(); ++e) std::memcpy(m.data() + e, f.body + 8 * c_order_index(f, e), 8);
+  return m;
+}
+
+MatrixI64 read_npy_int64(const std::string& path) {
+  const NpyFile f = parse_npy(path, "int64 ('<i8') or int32 ('<i4')", [](std::string_view d) -> std::size_t {
+    if (d == "'<i8'" || d == "\"<i8\"") return 8;
+    if (d == "'<i4'" || d == "\"<i4\"") return 4;
+    return 0;
+  });
+  const bool wide = f.descr.find("i8") != std::string_view::npos;
+  MatrixI64 m(f.rows, f.cols);
+  for (Eigen::Index e = 0; e < m.size(); ++e) {
+    const std::size_t i = c_order_index(f, e);
+    if (wide) {
+      std::int64_t v;
+      std::memcpy(&v, f.body + 8 * i, 8);
+      m.data()[e] = v;
+    } else {
+      std::int32_t v;
+      std::memcpy(&v, f.body + 4 * i, 4);
+      m.data()[e] = v;
+    }
   }
   return m;
 }

@@ -86,8 +86,7 @@ struct KnnFiles {
   std::vector<KnnRow> rows;
 };
 KnnFiles read_knn(const std::string& prefix);
-// A 2-D int64 (or int32) .npy file.
-Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> read_npy_int64(const std::string& path);
+
 
 // One query and its neighbours: pose-only θ of each (the neighbours' in the order of the file).
 struct NeighbourQuery {

@@ -15,6 +15,9 @@ void write_npy(const std::string& path,
 std::string npy_bytes(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& m);
 std::string npy_bytes(
     const Eigen::Ref<const Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& m);
+// 1-D or 2-D arrays (1-D as n × 1), C or Fortran order; InputError naming the file otherwise.
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> read_npy(const std::string& path);
+// The same for int64 ('<i8') or int32 ('<i4') arrays, e.g. knn's indices.
+Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> read_npy_int64(const std::string& path);
 
 }  // namespace posegeo
