@@ -14,6 +14,7 @@
 #include "measures_test_skeletons.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/geodesic.hpp"
+#include "posegeo/io/bvh.hpp"
 #include "posegeo/kinematics.hpp"
 #include "posegeo/measures.hpp"
 
@@ -279,6 +280,38 @@ TEST(GeodesicCurvature, MatchesFiniteDifferencesOfTheJacobian) {
     EXPECT_LT((S - fd).cwiseAbs().maxCoeff(), 1e-6 * (1 + fd.cwiseAbs().maxCoeff())) << i;
     EXPECT_LT((S - S.transpose()).norm(), 1e-15 * (1 + S.norm()));
   }
+}
+
+TEST(GeodesicCurvature, MatchesFiniteDifferencesOnABvhModel) {
+  // BVH joints pivot about themselves and compose their channels as listed: the
+  // curvature term Σ r·∇²F must still be the derivative of Jᵀw.
+  const BvhMotion bvh = read_bvh(std::string(POSEGEO_TEST_DATA) + "/bvh/mocapbank_walk.bvh");
+  const Skeleton s = bvh_skeleton(bvh);
+  const Motion m = bvh_motion(bvh, s);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> gauss;
+  for (int i : {0, 50}) {
+    const Eigen::VectorXd theta = m.theta.row(i).transpose();
+    Eigen::VectorXd w(3 * s.joints());
+    for (auto& x : w) x = gauss(rng);
+    detail::CurvatureTerm term(s);
+    Eigen::MatrixXd S(s.dofs, s.dofs), fd(s.dofs, s.dofs);
+    term.compute(theta, forward_kinematics(s, theta), w, S);
+    const double h = 1e-6;
+    for (int k = 0; k < s.dofs; ++k) {
+      Eigen::VectorXd up = theta, down = theta;
+      up[k] += h;
+      down[k] -= h;
+      fd.col(k) = (jacobian(s, up).transpose() * w - jacobian(s, down).transpose() * w) / (2 * h);
+    }
+    EXPECT_LT((S - fd).cwiseAbs().maxCoeff(), 1e-6 * (1 + fd.cwiseAbs().maxCoeff())) << i;
+  }
+  // Newton steps and Gauss-Newton steps reach the same energy on a BVH pair.
+  GeodesicOptions gn, newton;
+  newton.exact_hessian = true;
+  const Eigen::VectorXd a = m.theta.row(0).transpose(), b = m.theta.row(60).transpose();
+  const double e_gn = geodesic(s, a, b, gn).summary.energy, e_newton = geodesic(s, a, b, newton).summary.energy;
+  EXPECT_NEAR(e_newton, e_gn, 1e-6 * e_gn);
 }
 
 TEST(GeodesicStructure, SubtreesAndRowGroupsCoverJ) {
