@@ -171,6 +171,21 @@ inline void run_bvh_body(std::string_view data) {
   for (Eigen::Index i = 0; i < b.values.size(); ++i)
     require(b.values.data()[i] == back.values.data()[i], "BVH round trip changed a value");
   require(back.frame_time == b.frame_time, "BVH round trip changed the frame time");
+
+  // The BVH as a kinematic model: built, or refused with an InputError (varying
+  // non-root position channels, names the model cannot hold); never anything else.
+  Skeleton model;
+  try {
+    model = bvh_skeleton(b);
+  } catch (const InputError&) {
+    return;
+  }
+  require(model.joints() == b.num_joints(), "BVH model has another joint count than the file");
+  require(model.dofs == b.rotation_dofs(), "BVH model has another dof count than the file's rotation channels");
+  const Motion m = bvh_motion(b, model);
+  require(m.frames() == b.frames() && m.dofs() == model.dofs, "BVH motion does not fit its model");
+  const BvhMotion again = make_bvh(m, model);
+  require(again.num_joints() == b.num_joints() && again.channels == b.channels, "BVH model written back: joints");
 }
 
 // fuzz_pose_ref: FILE@INDEX.
