@@ -31,7 +31,7 @@ struct FrameSet {
 FrameSet build_frame_set(Context& ctx, const std::vector<int>& rows, const std::vector<int>& classes,
                          const FrameSelection& frames);
 
-// The same, with the step of conventions.md's --fps (fps_step of the trial's fps).
+// The same, every round(trial fps / fps)-th frame (conventions.md's --fps).
 FrameSet frame_set_at_fps(Context& ctx, const std::vector<int>& rows, const std::vector<int>& classes,
                           double fps);
 FrameSet frame_set_with_stride(Context& ctx, const std::vector<int>& rows,
