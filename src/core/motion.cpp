@@ -16,6 +16,7 @@ Motion retarget(const Motion& motion, const Skeleton& from, const Skeleton& to) 
                                            " dofs, its skeleton " + std::to_string(from.dofs));
   Motion out = motion;
   out.theta.resize(motion.frames(), to.dofs);
+  if (motion.frames() == 0) return out;  // (col() of an empty matrix offsets a null pointer)
   for (const Bone& bt : to.bones) {
     const Bone& bf = from.bones[from.find_bone(bt.name)];
     for (std::size_t k = 0; k < bt.dofs.size(); ++k)

@@ -96,11 +96,16 @@ Motion bvh_motion(const BvhMotion& bvh, const Skeleton& model) {
     const BvhJoint& jt = bvh.joints[j];
     for (std::size_t k = 0; k < jt.channels.size(); ++k) {
       const int c = static_cast<int>(jt.channels[k]);
+      if (j > 0 && c >= 3 && dof >= model.dofs)
+        throw InputError(bvh.source, jt.line, "BVH has more rotation channels than its model");
+      if (frames == 0) {  // (no columns to copy: Eigen's col() of an empty matrix offsets a null pointer)
+        dof += j > 0 && c >= 3;
+        continue;
+      }
       const auto col = bvh.values.col(jt.channel_offset + static_cast<Eigen::Index>(k));
       if (j == 0) {
         m.root.col(c) = c < 3 ? Eigen::VectorXd(col) : Eigen::VectorXd(col * kDegToRad);
       } else if (c >= 3) {
-        if (dof >= model.dofs) throw InputError(bvh.source, jt.line, "BVH has more rotation channels than its model");
         m.theta.col(dof++) = col * kDegToRad;
       }
     }
