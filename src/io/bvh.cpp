@@ -296,6 +296,15 @@ void append_number(std::string& out, double v) {
 
 }  // namespace
 
+void BvhMotion::lay_out_channels(int frames) {
+  channels = 0;
+  for (BvhJoint& j : joints) {
+    j.channel_offset = channels;
+    channels += static_cast<int>(j.channels.size());
+  }
+  values.resize(frames, channels);
+}
+
 int BvhMotion::rotation_dofs() const {
   int n = 0;
   for (std::size_t j = 1; j < joints.size(); ++j)
@@ -437,13 +446,8 @@ BvhMotion to_bvh(const Motion& motion, const Skeleton& skeleton) {
       bvh.joints.push_back(e);
     }
   }
-  int nc = 0;
-  for (BvhJoint& j : bvh.joints) {
-    j.channel_offset = nc;
-    nc += static_cast<int>(j.channels.size());
-  }
-  bvh.channels = nc;
-  bvh.values.resize(motion.frames(), nc);
+  bvh.lay_out_channels(motion.frames());
+  const int nc = bvh.channels;
 
   // ZXY Euler angles (degrees) of each joint's local rotation, each frame's nearest to
   // the previous frame's, so that the curves are continuous (no 360° wraps or branch

@@ -144,13 +144,7 @@ BvhMotion make_bvh(const Motion& motion, const Skeleton& model) {
     j.end_site = j.channels.empty() && children[i] == 0 && b.bvh_channels.empty();
     bvh.joints.push_back(std::move(j));
   }
-  int nc = 0;
-  for (BvhJoint& j : bvh.joints) {
-    j.channel_offset = nc;
-    nc += static_cast<int>(j.channels.size());
-  }
-  bvh.channels = nc;
-  bvh.values.resize(motion.frames(), nc);
+  bvh.lay_out_channels(motion.frames());
   for (int f = 0; f < motion.frames(); ++f) {
     int dof = 0;
     for (std::size_t j = 0; j < bvh.joints.size(); ++j) {

@@ -1,10 +1,11 @@
 #pragma once
-// Private to src/measures: argument checks at the boundary of the measures and
+// Private to src/measures (and the search layer above it): argument checks at the boundary of the measures and
 // the straight line in angle space that geodesic-approx and geodesic share.
 #include <Eigen/Core>
 #include <string>
 
 #include "posegeo/error.hpp"
+#include "posegeo/motion.hpp"
 #include "posegeo/skeleton.hpp"
 
 namespace posegeo::detail {
@@ -20,6 +21,16 @@ inline void check_pose(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd
     throw UsageError(std::string(what) + " has " + std::to_string(theta.size()) + " angles, the skeleton " +
                      std::to_string(s.dofs) + " dofs");
   if (!theta.allFinite()) throw UsageError(std::string(what) + " has a non-finite angle");
+}
+
+// Every row of `thetas` (poses × dofs) a pose of `s` with finite angles (matrices, k-NN).
+inline void check_poses(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas, const char* what) {
+  if (thetas.cols() != s.dofs)
+    throw UsageError(std::string(what) + " have " + std::to_string(thetas.cols()) + " angles per pose, the skeleton " +
+                     std::to_string(s.dofs) + " dofs");
+  for (Eigen::Index i = 0; i < thetas.rows(); ++i)
+    if (!thetas.row(i).allFinite())
+      throw UsageError(std::string(what) + ": pose " + std::to_string(i) + " has a non-finite angle");
 }
 
 inline void check_segments(int segments) {

@@ -15,14 +15,6 @@
 namespace posegeo {
 namespace {
 
-void check_poses(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas, const char* what) {
-  if (thetas.cols() != s.dofs)
-    throw UsageError(std::string(what) + " have " + std::to_string(thetas.cols()) + " angles per pose, the skeleton " +
-                     std::to_string(s.dofs) + " dofs");
-  for (Eigen::Index i = 0; i < thetas.rows(); ++i)
-    if (!thetas.row(i).allFinite())
-      throw UsageError(std::string(what) + ": pose " + std::to_string(i) + " has a non-finite angle");
-}
 
 void check_options(const PairwiseOptions& o) {
   if (o.threads < 0) throw UsageError("threads must be ≥ 0 (0 = all cores), not " + std::to_string(o.threads));
@@ -71,7 +63,7 @@ void compute(const Skeleton& s, const detail::Rows& a, const detail::Rows* b, Ei
 void pairwise_distances_into(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas,
                              Eigen::Ref<Eigen::MatrixXd> out, const PairwiseOptions& options) {
   check_options(options);
-  check_poses(s, thetas, "poses");
+  detail::check_poses(s, thetas, "poses");
   check_out(out, thetas.rows(), thetas.rows());
   compute(s, thetas, nullptr, out, options);
 }
@@ -80,8 +72,8 @@ void cross_distances_into(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>
                           const Eigen::Ref<const RowMatrixXd>& b, Eigen::Ref<Eigen::MatrixXd> out,
                           const PairwiseOptions& options) {
   check_options(options);
-  check_poses(s, a, "poses a");
-  check_poses(s, b, "poses b");
+  detail::check_poses(s, a, "poses a");
+  detail::check_poses(s, b, "poses b");
   check_out(out, a.rows(), b.rows());
   compute(s, a, &b, out, options);
 }
@@ -97,8 +89,8 @@ PairDistances::PairDistances(const Skeleton& s, const Eigen::Ref<const RowMatrix
                              const Eigen::Ref<const RowMatrixXd>& b, const PairwiseOptions& options)
     : impl_(new Impl{s, a, b, options, nullptr}) {
   check_options(options);
-  check_poses(s, a, "poses a");
-  check_poses(s, b, "poses b");
+  detail::check_poses(s, a, "poses a");
+  detail::check_poses(s, b, "poses b");
   impl_->o.threads = 1;
   impl_->o.progress = {};
   if (options.metric == Metric::GeodesicApprox) impl_->line = detail::make_line_pair_tables(s, a, b);
@@ -106,7 +98,7 @@ PairDistances::PairDistances(const Skeleton& s, const Eigen::Ref<const RowMatrix
 
 PairDistances::PairDistances(const PairDistances& base, const Eigen::Ref<const RowMatrixXd>& b)
     : impl_(new Impl{base.impl_->s, base.impl_->a, b, base.impl_->o, nullptr}) {
-  check_poses(impl_->s, b, "poses b");
+  detail::check_poses(impl_->s, b, "poses b");
   if (impl_->a.cols() != b.cols()) throw UsageError("PairDistances: a and b have different widths");
   if (base.impl_->line) impl_->line = detail::make_line_pair_tables(*base.impl_->line, b);
 }

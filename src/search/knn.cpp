@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "posegeo/error.hpp"
+#include "../measures/measure_checks.hpp"
 #include "posegeo/kinematics.hpp"
 #include "posegeo/pairwise.hpp"
 
@@ -365,14 +366,6 @@ struct Search {
   }
 };
 
-void check_poses(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas, const char* what) {
-  if (thetas.cols() != s.dofs)
-    throw UsageError(std::string(what) + " have " + std::to_string(thetas.cols()) + " angles per pose, the skeleton " +
-                     std::to_string(s.dofs) + " dofs");
-  for (Eigen::Index i = 0; i < thetas.rows(); ++i)
-    if (!thetas.row(i).allFinite())
-      throw UsageError(std::string(what) + ": pose " + std::to_string(i) + " has a non-finite angle");
-}
 
 void check_length(const std::vector<std::int64_t>& v, Eigen::Index n, const char* what) {
   if (static_cast<Eigen::Index>(v.size()) != n)
@@ -419,7 +412,7 @@ struct KnnIndex::Impl {
   Impl(const Skeleton& sk, const Eigen::Ref<const RowMatrixXd>& database, Metric m) : s(sk), db(database), metric(m) {
     if (db.rows() >= static_cast<Eigen::Index>(std::numeric_limits<Index>::max()))
       throw UsageError("knn: the database has too many rows");
-    check_poses(s, db, "database poses");
+    detail::check_poses(s, db, "database poses");
     const RowMatrixXd all = bound_features(s, metric, db);
     cols = varying_columns(all, nullptr);
     feat = select_columns(all, cols);
@@ -448,7 +441,7 @@ struct KnnIndex::Impl {
                        std::string(metric_name(o.metric)));
     if (o.k < 1) throw UsageError("knn: k must be ≥ 1, not " + std::to_string(o.k));
     if (o.threads < 0) throw UsageError("threads must be ≥ 0 (0 = all cores), not " + std::to_string(o.threads));
-    if (!graph) check_poses(s, queries, "query poses");
+    if (!graph) detail::check_poses(s, queries, "query poses");
     if (!o.groups.empty()) {
       check_length(o.groups, db.rows(), "groups");
       if (o.window >= 0) check_length(o.frames, db.rows(), "frames");

@@ -79,6 +79,23 @@ RowMatrixXd energy_gradient_fd(const Skeleton& s, const RowMatrixXd& curve, doub
   return g;
 }
 
+// The curvature term Σ w·∇²F at θ against central differences of Jᵀw; returns it.
+Eigen::MatrixXd expect_curvature_is_the_derivative_of_jtw(const Skeleton& s, const Eigen::VectorXd& theta,
+                                                          const Eigen::VectorXd& w, int i) {
+  detail::CurvatureTerm term(s);
+  Eigen::MatrixXd S(s.dofs, s.dofs), fd(s.dofs, s.dofs);
+  term.compute(theta, forward_kinematics(s, theta), w, S);
+  const double h = 1e-6;
+  for (int k = 0; k < s.dofs; ++k) {
+    Eigen::VectorXd up = theta, down = theta;
+    up[k] += h;
+    down[k] -= h;
+    fd.col(k) = (jacobian(s, up).transpose() * w - jacobian(s, down).transpose() * w) / (2 * h);
+  }
+  EXPECT_LT((S - fd).cwiseAbs().maxCoeff(), 1e-6 * (1 + fd.cwiseAbs().maxCoeff())) << i;
+  return S;
+}
+
 TEST(GeodesicOptions, IsValid) {
   std::string why;
   EXPECT_TRUE(GeodesicOptions{}.IsValid(&why)) << why;
@@ -267,17 +284,7 @@ TEST(GeodesicCurvature, MatchesFiniteDifferencesOfTheJacobian) {
     Eigen::VectorXd theta = frame(t, i);
     Eigen::VectorXd w(3 * s.joints());
     for (auto& x : w) x = gauss(rng);
-    detail::CurvatureTerm term(s);
-    Eigen::MatrixXd S(s.dofs, s.dofs), fd(s.dofs, s.dofs);
-    term.compute(theta, forward_kinematics(s, theta), w, S);
-    const double h = 1e-6;
-    for (int k = 0; k < s.dofs; ++k) {
-      Eigen::VectorXd up = theta, down = theta;
-      up[k] += h;
-      down[k] -= h;
-      fd.col(k) = (jacobian(s, up).transpose() * w - jacobian(s, down).transpose() * w) / (2 * h);
-    }
-    EXPECT_LT((S - fd).cwiseAbs().maxCoeff(), 1e-6 * (1 + fd.cwiseAbs().maxCoeff())) << i;
+    const Eigen::MatrixXd S = expect_curvature_is_the_derivative_of_jtw(s, theta, w, i);
     EXPECT_LT((S - S.transpose()).norm(), 1e-15 * (1 + S.norm()));
   }
 }
@@ -294,17 +301,7 @@ TEST(GeodesicCurvature, MatchesFiniteDifferencesOnABvhModel) {
     const Eigen::VectorXd theta = m.theta.row(i).transpose();
     Eigen::VectorXd w(3 * s.joints());
     for (auto& x : w) x = gauss(rng);
-    detail::CurvatureTerm term(s);
-    Eigen::MatrixXd S(s.dofs, s.dofs), fd(s.dofs, s.dofs);
-    term.compute(theta, forward_kinematics(s, theta), w, S);
-    const double h = 1e-6;
-    for (int k = 0; k < s.dofs; ++k) {
-      Eigen::VectorXd up = theta, down = theta;
-      up[k] += h;
-      down[k] -= h;
-      fd.col(k) = (jacobian(s, up).transpose() * w - jacobian(s, down).transpose() * w) / (2 * h);
-    }
-    EXPECT_LT((S - fd).cwiseAbs().maxCoeff(), 1e-6 * (1 + fd.cwiseAbs().maxCoeff())) << i;
+    expect_curvature_is_the_derivative_of_jtw(s, theta, w, i);
   }
   // Newton steps and Gauss-Newton steps reach the same energy on a BVH pair.
   GeodesicOptions gn, newton;

@@ -35,6 +35,9 @@ struct BvhMotion {
   int num_joints() const { return static_cast<int>(joints.size()); }
   // Rotation channels of every joint but the root (conventions.md, `info`).
   int rotation_dofs() const;
+  // Numbers the joints' channels in joint order (channel_offset, channels) and sizes
+  // `values` for `frames` frames: what a writer does once the joints are set.
+  void lay_out_channels(int frames);
   // Global positions of every joint (End Sites included) of one frame: joints × 3.
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> positions(int frame) const;
 };
