@@ -16,6 +16,11 @@ option(POSEGEO_BENCH "Build the benchmarks" ON)
 option(POSEGEO_PYTHON "Build the Python module" ON)
 option(POSEGEO_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(POSEGEO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# CLI11 2.1 (Debian's) is header-only and costs ~5 s of parsing per translation unit,
+# gtest, nlohmann-json and Eigen a few more: precompiled once per target, they take
+# minutes off a build from scratch (CI builds twice). OFF checks that every file
+# includes what it uses.
+option(POSEGEO_PCH "Precompile the heavy third-party headers per target" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
@@ -39,6 +44,14 @@ if(POSEGEO_SANITIZE)
                          -fno-sanitize-recover=undefined)
   target_link_options(posegeo_flags INTERFACE -fsanitize=address,undefined)
 endif()
+
+# posegeo_pch(target header...): the target's translation units see these headers
+# precompiled. Only third-party headers: posegeo's own change too often.
+function(posegeo_pch target)
+  if(POSEGEO_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
 
 # The library is split into layers; each layer links only the ones above it in
 # the data flow (io -> kinematics -> measures -> learn/experiments), so CMake
@@ -89,6 +102,7 @@ if(POSEGEO_EXP_SOURCES)
                 DEPS posegeo_measures posegeo_learn posegeo_view $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
   target_compile_definitions(posegeo_experiments PRIVATE
     POSEGEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  posegeo_pch(posegeo_experiments <nlohmann/json.hpp> <Eigen/Dense> <vector> <string>)
 endif()
 
 # Everything, for the CLI, the Python module and the tests.
@@ -103,6 +117,7 @@ add_executable(posegeo_cli ${POSEGEO_APP_SOURCES})
 set_target_properties(posegeo_cli PROPERTIES OUTPUT_NAME posegeo
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(posegeo_cli PRIVATE posegeo CLI11::CLI11 nlohmann_json::nlohmann_json posegeo_flags)
+posegeo_pch(posegeo_cli <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core> <iostream> <string> <vector>)
 
 include(cmake/install.cmake)
 

@@ -37,6 +37,7 @@ pybind11_add_module(_posegeo MODULE ${POSEGEO_PY_SOURCES})
 target_include_directories(_posegeo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(_posegeo PRIVATE posegeo posegeo_flags)
 target_compile_definitions(_posegeo PRIVATE POSEGEO_VERSION="${PROJECT_VERSION}")
+posegeo_pch(_posegeo <pybind11/pybind11.h> <pybind11/numpy.h> <pybind11/stl.h> <Eigen/Core>)
 set_target_properties(_posegeo PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${POSEGEO_PY_OUT}
   LIBRARY_OUTPUT_DIRECTORY_DEBUG ${POSEGEO_PY_OUT}

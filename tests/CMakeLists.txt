@@ -16,6 +16,7 @@ function(posegeo_test_suite layer lib)
     POSEGEO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     POSEGEO_CLI="$<TARGET_FILE:posegeo_cli>"
     POSEGEO_PYTHON3="/usr/bin/python3")
+  posegeo_pch(${layer}_tests <gtest/gtest.h> <Eigen/Dense> <vector> <string>)
   gtest_discover_tests(${layer}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
