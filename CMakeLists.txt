@@ -119,6 +119,23 @@ set_target_properties(posegeo_cli PROPERTIES OUTPUT_NAME posegeo
 target_link_libraries(posegeo_cli PRIVATE posegeo CLI11::CLI11 nlohmann_json::nlohmann_json posegeo_flags)
 posegeo_pch(posegeo_cli <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core> <iostream> <string> <vector>)
 
+# `posegeo matrix` and `posegeo knn` under mpirun (src/mpi, apps/posegeo/cluster.hpp):
+# on by default where an MPI is found (Debian: libopenmpi-dev, openmpi-bin). Only
+# the CLI links it; the library and the plain run are the same either way.
+if(NOT DEFINED POSEGEO_MPI)
+  find_package(MPI QUIET COMPONENTS CXX)
+endif()
+option(POSEGEO_MPI "posegeo matrix/knn under mpirun (MPI-IO output)" ${MPI_CXX_FOUND})
+if(POSEGEO_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  file(GLOB POSEGEO_MPI_SOURCES CONFIGURE_DEPENDS src/mpi/*.cpp)
+  posegeo_layer(posegeo_mpi SOURCES ${POSEGEO_MPI_SOURCES} DEPS posegeo_measures posegeo_search MPI::MPI_CXX)
+  target_include_directories(posegeo_mpi PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src/mpi>)
+  target_link_libraries(posegeo_cli PRIVATE posegeo_mpi)
+  target_compile_definitions(posegeo_cli PRIVATE POSEGEO_MPI=1)
+endif()
+message(STATUS "posegeo: MPI ${POSEGEO_MPI}")
+
 include(cmake/install.cmake)
 
 if(POSEGEO_TESTS)

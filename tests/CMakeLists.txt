@@ -42,6 +42,18 @@ if(EXISTS /usr/bin/python3)
     ENVIRONMENT "POSEGEO_CLI=$<TARGET_FILE:posegeo_cli>;PYTHONDONTWRITEBYTECODE=1" TIMEOUT 600)
 endif()
 
+# posegeo matrix/knn under mpirun (POSEGEO_MPI): the single process's bytes for 1-3
+# ranks on loopback, a bad file on one rank, a rank killed mid-run (tests/mpi). As
+# root, Open MPI wants the two OMPI_ALLOW_RUN_AS_ROOT variables. `ctest -L mpi`.
+if(POSEGEO_MPI AND EXISTS /usr/bin/python3)
+  foreach(case matrix_angle matrix_geodesic_approx matrix_geodesic knn_graph knn_query bad_input_one_rank
+               kill_one_rank)
+    add_test(NAME mpi_${case} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_cli_test.py ${case})
+    set_tests_properties(mpi_${case} PROPERTIES LABELS mpi TIMEOUT 300 ENVIRONMENT
+      "POSEGEO_CLI=$<TARGET_FILE:posegeo_cli>;MPIEXEC=${MPIEXEC_EXECUTABLE};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()
+
 # The installed tree: examples/cpp built against it (CMake package and pkg-config) and
 # the installed Python module (cmake/install_test.cmake). Needs the whole build.
 add_test(NAME install_consumer

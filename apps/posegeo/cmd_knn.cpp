@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 
+#include "cluster.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 #include "posegeo/data_path.hpp"
@@ -130,12 +131,15 @@ void run_knn(const KnnArgs& args) {
   Progress progress("knn " + std::string(metric_name(metric)), nq);
   o.progress = [&](std::size_t done, std::size_t) { progress.update(done); };
   const auto t0 = std::chrono::steady_clock::now();
-  const KnnResult r = graph ? knn_graph(s, db.theta, o) : knn_search(s, db.theta, qthetas, o);
+  const KnnResult r = in_job()  ? job_knn(s, db.theta, graph ? nullptr : &qthetas, o)  // under mpirun (cluster.hpp)
+                      : graph ? knn_graph(s, db.theta, o)
+                              : knn_search(s, db.theta, qthetas, o);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.finish();
 
   const std::string tsv = db.labels_tsv();
-  write_files_atomic({{f_idx, npy_bytes(r.indices)}, {f_dist, npy_bytes(r.distances)}, {f_rows, tsv}});
+  if (writes_outputs())
+    write_files_atomic({{f_idx, npy_bytes(r.indices)}, {f_dist, npy_bytes(r.distances)}, {f_rows, tsv}});
 
   Json out = {{"queries", nq},
               {"k", args.k},
@@ -146,6 +150,7 @@ void run_knn(const KnnArgs& args) {
               {"n", db.rows.size()},
               {"segments", args.segments},
               {"threads", o.threads},
+              {"ranks", ranks()},
               {"indices", f_idx},
               {"distances", f_dist},
               {"rows", f_rows}};
@@ -201,7 +206,7 @@ void add_knn(CLI::App& app) {
   cmd->add_flag("--limits", a->limits, "Geodesic inside the ASF joint limits");
   add_threads_option(cmd, a->threads);
   cmd->add_flag("--json", a->json, "Print one JSON object");
-  cmd->callback([a] { run_knn(*a); });
+  cmd->callback([a] { as_job([&] { run_knn(*a); }); });
 }
 
 }  // namespace posegeo::cli

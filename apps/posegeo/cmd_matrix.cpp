@@ -2,6 +2,7 @@
 #include <chrono>
 #include <iostream>
 
+#include "cluster.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 #include "posegeo/error.hpp"
@@ -58,16 +59,21 @@ void run_matrix(const MatrixArgs& args) {
     o.limits = args.limits;
     o.threads = threads;
     o.progress = [&](std::size_t done, std::size_t) { progress.update(done); };
-    auto t0 = std::chrono::steady_clock::now();
-    Eigen::MatrixXd D = pairwise_distances(s, set.theta, o);
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    progress.finish();
-    // D is symmetric, so its column-major storage is also its C-order layout.
     const std::string path = out_path(args.out, metric, several);
-    write_npy(path, Eigen::Map<const RowMatrixXd>(D.data(), D.rows(), D.cols()));
+    if (in_job()) {  // under mpirun: every rank its blocks, one .npy written with MPI-IO (cluster.hpp)
+      seconds += job_pairwise_npy(s, set.theta, o, path);
+      progress.finish();
+    } else {
+      auto t0 = std::chrono::steady_clock::now();
+      Eigen::MatrixXd D = pairwise_distances(s, set.theta, o);
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      progress.finish();
+      // D is symmetric, so its column-major storage is also its C-order layout.
+      write_npy(path, Eigen::Map<const RowMatrixXd>(D.data(), D.rows(), D.cols()));
+    }
     outs[std::string(metric_name(metric))] = path;
   }
-  if (!args.labels.empty()) write_file_atomic(args.labels, set.labels_tsv());
+  if (!args.labels.empty() && writes_outputs()) write_file_atomic(args.labels, set.labels_tsv());
 
   Json out = {{"n", n},
               {"metric", several ? args.metric : std::string(metric_name(metrics.front()))},
@@ -76,6 +82,7 @@ void run_matrix(const MatrixArgs& args) {
               {"seconds", seconds},
               {"pairs_per_second", seconds > 0 ? static_cast<double>(pairs * metrics.size()) / seconds : 0.0},
               {"threads", threads},
+              {"ranks", ranks()},
               {"out", several ? Json(outs) : Json(args.out)}};
   if (!args.labels.empty()) out["labels"] = args.labels;
   if (args.json) {
@@ -105,7 +112,7 @@ void add_matrix(CLI::App& app) {
   cmd->add_flag("--limits", a->limits, "Geodesic inside the ASF joint limits");
   add_threads_option(cmd, a->threads);
   cmd->add_flag("--json", a->json, "Print one JSON object");
-  cmd->callback([a] { run_matrix(*a); });
+  cmd->callback([a] { as_job([&] { run_matrix(*a); }); });
 }
 
 }  // namespace posegeo::cli

@@ -69,6 +69,10 @@ class KnnIndex {
   // As knn_search / knn_graph below; options.metric must share the index's bound features.
   KnnResult search(const Eigen::Ref<const RowMatrixXd>& queries, const KnnOptions& options) const;
   KnnResult graph(const KnnOptions& options) const;
+  // Rows first… first + count − 1 of that graph (clipped to the database), the
+  // same bits as those rows of graph(options): for splitting one graph over
+  // processes (the MPI driver, src/mpi). pairs_total counts these rows' pairs.
+  KnnResult graph(const KnnOptions& options, Eigen::Index first, Eigen::Index count) const;
 
  private:
   struct Impl;

@@ -41,25 +41,29 @@ std::string_view dict_value(std::string_view dict, std::string_view key) {
 
 namespace {
 
-// A C-order .npy of any 8-byte element type (descr '<f8', '<i8').
-template <class M>
-std::string npy_of(const M& m, const char* descr) {
+// The header of a C-order 2-D array of an 8-byte element type (descr '<f8', '<i8').
+std::string header_of(std::int64_t rows, std::int64_t cols, const char* descr) {
   std::string header = std::string("{'descr': '") + descr + "', 'fortran_order': False, 'shape': (" +
-                       std::to_string(m.rows()) + ", " + std::to_string(m.cols()) + "), }";
+                       std::to_string(rows) + ", " + std::to_string(cols) + "), }";
   // Magic (6) + version (2) + length (2) + header + '\n' is a multiple of 64.
   const std::size_t total = (10 + header.size() + 1 + 63) / 64 * 64;
   header.append(total - 10 - header.size() - 1, ' ');
   header += '\n';
-  std::string out;
-  using T = typename M::Scalar;
-  static_assert(sizeof(T) == 8);
-  const std::size_t bytes = static_cast<std::size_t>(m.size()) * sizeof(T);
-  out.reserve(total + bytes);
-  out.append("\x93NUMPY\x01\x00", 8);
+  std::string out("\x93NUMPY\x01\x00", 8);
   const auto len = static_cast<std::uint16_t>(header.size());
   out += static_cast<char>(len & 0xff);
   out += static_cast<char>(len >> 8);
   out += header;
+  return out;
+}
+
+template <class M>
+std::string npy_of(const M& m, const char* descr) {
+  using T = typename M::Scalar;
+  static_assert(sizeof(T) == 8);
+  const std::size_t bytes = static_cast<std::size_t>(m.size()) * sizeof(T);
+  std::string out = header_of(m.rows(), m.cols(), descr);
+  out.reserve(out.size() + bytes);
   // Little-endian host (x86-64, aarch64): the values go out as they are.
   static_assert(std::endian::native == std::endian::little, "write_npy assumes a little-endian host");
   const std::size_t at = out.size();
@@ -76,6 +80,9 @@ using MatrixI64 = Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Ei
 
 }  // namespace
 
+std::string npy_header(std::int64_t rows, std::int64_t cols, bool int64) {
+  return header_of(rows, cols, int64 ? "<i8" : "<f8");
+}
 std::string npy_bytes(const Eigen::Ref<const Matrix>& m) { return npy_of(m, "<f8"); }
 std::string npy_bytes(const Eigen::Ref<const MatrixI64>& m) { return npy_of(m, "<i8"); }
 

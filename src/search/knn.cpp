@@ -435,7 +435,9 @@ struct KnnIndex::Impl {
     });
     return *tree;
   }
-  KnnResult run(const Eigen::Ref<const RowMatrixXd>& queries, bool graph, KnnOptions o) const {
+  // Graph: the queries are database rows first… first + count − 1 (count = npos: to the end).
+  KnnResult run(const Eigen::Ref<const RowMatrixXd>& queries, bool graph, KnnOptions o, std::size_t first = 0,
+                std::size_t count = std::size_t(-1)) const {
     if (feature_kind(o.metric) != feature_kind(metric))
       throw UsageError(std::string("knn: an index for ") + std::string(metric_name(metric)) + " cannot search by " +
                        std::string(metric_name(o.metric)));
@@ -460,11 +462,14 @@ struct KnnIndex::Impl {
     // Segments and the like: checked by the matrix code on an empty problem.
     cross_distances(s, db.topRows(0), db.topRows(0), po);
 
-    const std::size_t n = static_cast<std::size_t>(db.rows()), nq = static_cast<std::size_t>(queries.rows());
+    const std::size_t n = static_cast<std::size_t>(db.rows());
+    if (graph && first > n) throw UsageError("knn: graph rows from " + std::to_string(first) + " of " + std::to_string(n));
+    const std::size_t q_first = graph ? first : 0,
+                      nq = graph ? std::min(count, n - first) : static_cast<std::size_t>(queries.rows());
     KnnResult r;
-    r.indices.resize(queries.rows(), o.k);
-    r.distances.resize(queries.rows(), o.k);
-    r.pairs_total = graph ? n * (n - (n > 0)) : nq * n;
+    r.indices.resize(static_cast<Eigen::Index>(nq), o.k);
+    r.distances.resize(static_cast<Eigen::Index>(nq), o.k);
+    r.pairs_total = graph ? nq * (n - (n > 0)) : nq * n;
     if (nq == 0) return r;
     if (static_cast<std::size_t>(o.k) > n - (graph ? 1 : 0))
       throw UsageError("knn: k = " + std::to_string(o.k) + " but the database has only " +
@@ -521,9 +526,10 @@ struct KnnIndex::Impl {
         while (!stop.load(std::memory_order_relaxed)) {
           const std::size_t t = next.fetch_add(1, std::memory_order_relaxed);
           if (t >= tasks) break;
-          const std::size_t q0 = t * block, q1 = std::min(nq, q0 + block);
-          auto idx = [&](std::size_t q) { return r.indices.row(static_cast<Eigen::Index>(q)).data(); };
-          auto dist = [&](std::size_t q) { return r.distances.row(static_cast<Eigen::Index>(q)).data(); };
+          // q: the query's row in `queries` (graph: in the database); its result row is q − q_first.
+          const std::size_t q0 = q_first + t * block, q1 = std::min(q_first + nq, q0 + block);
+          auto idx = [&](std::size_t q) { return r.indices.row(static_cast<Eigen::Index>(q - q_first)).data(); };
+          auto dist = [&](std::size_t q) { return r.distances.row(static_cast<Eigen::Index>(q - q_first)).data(); };
           if (dense) {
             const auto& qsrc = graph ? projf : qpf;
             w.G.resize(feat.rows(), static_cast<Eigen::Index>(q1 - q0));
@@ -567,6 +573,10 @@ KnnResult KnnIndex::search(const Eigen::Ref<const RowMatrixXd>& queries, const K
   return impl_->run(queries, false, options);
 }
 KnnResult KnnIndex::graph(const KnnOptions& options) const { return impl_->run(impl_->db, true, options); }
+KnnResult KnnIndex::graph(const KnnOptions& options, Eigen::Index first, Eigen::Index count) const {
+  if (first < 0 || count < 0) throw UsageError("knn: graph rows must be ≥ 0");
+  return impl_->run(impl_->db, true, options, static_cast<std::size_t>(first), static_cast<std::size_t>(count));
+}
 
 KnnResult knn_graph(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& database, const KnnOptions& options) {
   return KnnIndex(s, database, options.metric).graph(options);

@@ -189,6 +189,38 @@ TEST(Knn, SameBitsForAnyThreadCount) {
   }
 }
 
+// Rows of a graph computed in slices (as the MPI driver splits it over ranks) are
+// the whole graph's rows, bit for bit: slices below and above the dense stage's
+// batch size, with and without exclusions, and clipped at the end.
+TEST(Knn, GraphSlicesAreTheWholeGraphsRows) {
+  const Db db = random_db(300, 12, 3);
+  for (const bool exclude : {false, true}) {
+    KnnOptions o;
+    o.k = 5;
+    o.metric = Metric::GeodesicApprox;
+    o.threads = 2;
+    if (exclude) {
+      o.groups = db.trial;
+      o.frames = db.frame;
+      o.window = 4;
+    }
+    const KnnIndex index(cmu16(), db.theta, o.metric);
+    const KnnResult whole = index.graph(o);
+    for (const Eigen::Index step : {7, 100, 130}) {
+      for (Eigen::Index first = 0; first < 300; first += step) {
+        const KnnResult part = index.graph(o, first, step);
+        const Eigen::Index rows = std::min<Eigen::Index>(step, 300 - first);
+        ASSERT_EQ(part.indices.rows(), rows);
+        EXPECT_EQ(part.indices, whole.indices.middleRows(first, rows)) << first << " " << step;
+        EXPECT_TRUE((part.distances.array() == whole.distances.middleRows(first, rows).array()).all());
+        EXPECT_EQ(part.pairs_total, static_cast<std::size_t>(rows) * 299);
+      }
+    }
+    EXPECT_EQ(index.graph(o, 300, 5).indices.rows(), 0);
+    EXPECT_THROW(index.graph(o, 301, 5), UsageError);
+  }
+}
+
 TEST(Knn, PrunesMostPairsUnderGeodesicApprox) {
   // Not a speed test: a property of the bound (evaluations ≪ pairs).
   const Db db = random_db(1000, 5);

@@ -15,6 +15,10 @@ void write_npy(const std::string& path,
 std::string npy_bytes(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& m);
 std::string npy_bytes(
     const Eigen::Ref<const Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& m);
+// The header of such a file with rows × cols float64 (int64: '<i8') values, a
+// multiple of 64 bytes: the values follow it, row after row, for writers that put
+// them in place themselves (the MPI driver writes each rank's rows at their offsets).
+std::string npy_header(std::int64_t rows, std::int64_t cols, bool int64 = false);
 // 1-D or 2-D arrays (1-D as n × 1), C or Fortran order; InputError naming the file otherwise.
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> read_npy(const std::string& path);
 // The same for int64 ('<i8') or int32 ('<i4') arrays, e.g. knn's indices.
