@@ -82,10 +82,9 @@ file(GLOB POSEGEO_MEASURES_SOURCES CONFIGURE_DEPENDS src/measures/*.cpp)
 posegeo_layer(posegeo_measures SOURCES ${POSEGEO_MEASURES_SOURCES}
               DEPS posegeo_kinematics Ceres::ceres OpenMP::OpenMP_CXX)
 
-# Exact k-NN search (src/search): a nanoflann kd-tree over lower-bound features.
-find_package(nanoflann REQUIRED)
+# Exact k-NN search (src/search): lower-bound features, a float GEMM on their principal axes.
 file(GLOB POSEGEO_SEARCH_SOURCES CONFIGURE_DEPENDS src/search/*.cpp)
-posegeo_layer(posegeo_search SOURCES ${POSEGEO_SEARCH_SOURCES} DEPS posegeo_measures nanoflann::nanoflann)
+posegeo_layer(posegeo_search SOURCES ${POSEGEO_SEARCH_SOURCES} DEPS posegeo_measures)
 
 file(GLOB POSEGEO_LEARN_SOURCES CONFIGURE_DEPENDS src/learn/*.cpp src/stats/*.cpp)
 posegeo_layer(posegeo_learn SOURCES ${POSEGEO_LEARN_SOURCES} DEPS Eigen3::Eigen)

@@ -7,6 +7,11 @@ foreach(src ${sources})
   add_executable(bench_${name} ${src})
   target_link_libraries(bench_${name} PRIVATE posegeo benchmark::benchmark benchmark::benchmark_main posegeo_flags)
 endforeach()
+# nanoflann's kd-tree: bench_knn compares it with the dense stage the search uses.
+find_package(nanoflann REQUIRED)
+if(TARGET bench_knn)
+  target_link_libraries(bench_knn PRIVATE nanoflann::nanoflann)
+endif()
 # FAISS (Debian libfaiss-dev), optional: only bench_knn's comparison of the Euclidean stage uses it.
 find_package(faiss QUIET)
 if(faiss_FOUND AND TARGET bench_knn)

@@ -220,19 +220,24 @@ void BM_KnnQuery(benchmark::State& state) {
   o.metric = metric;
   o.k = static_cast<int>(state.range(1));
   o.threads = 1;
-  o.groups = d.trial;
+  const bool exclude = state.range(2) != 0;  // the query's own trial excluded (leave-one-out)
+  if (exclude) o.groups = d.trial;
   const auto qs = stage_queries(d.theta.rows());
+  // The first search builds the kd-tree and the database's pair tables (once per
+  // index): not a query's cost.
+  if (exclude) o.query_groups = {d.trial[static_cast<std::size_t>(qs[0])]};
+  index.search(d.theta.middleRows(qs[0], 1), o);
   std::size_t i = 0, evaluated = 0;
   for (auto _ : state) {
     const Eigen::Index q = qs[i++ % qs.size()];
-    o.query_groups = {d.trial[static_cast<std::size_t>(q)]};
+    if (exclude) o.query_groups = {d.trial[static_cast<std::size_t>(q)]};
     const KnnResult r = index.search(d.theta.middleRows(q, 1), o);
     evaluated += r.pairs_evaluated;
   }
   state.counters["evals_per_query"] = static_cast<double>(evaluated) / static_cast<double>(state.iterations());
   state.SetLabel(std::string(metric_name(metric)));
 }
-BENCHMARK(BM_KnnQuery)->Args({3, 10})->Args({3, 1})->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_KnnQuery)->Args({3, 10, 1})->Args({3, 1, 1})->Args({3, 10, 0})->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // 100 queries (database rows, own trial excluded) under the exact geodesic, N = 10, 2 threads.
 void BM_KnnGeodesicQueries(benchmark::State& state) {

@@ -1,25 +1,31 @@
-// Exact k-NN search (knn.hpp): a kd-tree over the Euclidean lower-bound
-// features, then the measure itself on the candidates in increasing bound
-// order, stopping when the next bound exceeds the k-th best distance.
+// Exact k-NN search (knn.hpp): a Euclidean lower bound on features, then the
+// measure itself on the candidates in increasing bound order, stopping when the
+// next bound exceeds the k-th best distance.
 //
-// Per query:
-//   1. the k nearest non-excluded rows by the bound (kd-tree k-NN with a
-//      filtering result set); the measure on all of them gives R = the k-th
-//      best distance so far;
-//   2. every non-excluded row with bound ≤ R (kd-tree radius search), sorted by
-//      (bound, row); the measure on them in that order, in small chunks, R
-//      shrinking as better rows are found, until the next bound exceeds R.
+// Per query (run_dense):
+//   1. a projected bound of every row (the first principal axes of the features,
+//      in float: one GEMM per block of queries); of the 4k rows nearest by it,
+//      the k with the smallest full bounds get the measure, which gives R = the
+//      k-th best distance so far;
+//   2. every non-excluded row whose projected bound does not exclude R gets its
+//      full bound; those with bound ≤ R are evaluated in increasing bound order,
+//      in small chunks, R shrinking as better rows are found, until the next
+//      bound exceeds R.
 // Rows never evaluated have a bound > R ≥ their distance's lower bound, so the
 // result is exact. Bounds come from a different computation than the measure
-// (nanoflann's sums, forward_kinematics_batch instead of the kernels' own F),
-// so "exceeds" means by more than a relative 1e-8 plus 1e-10: far above their
-// rounding (~1e-15 relative) and far below any gap that would matter.
+// (forward_kinematics_batch instead of the kernels' own F), so "exceeds" means by
+// more than a relative 1e-8 plus 1e-10: far above their rounding (~1e-15
+// relative) and far below any gap that would matter.
 //
-// Distances are computed by cross_distances_into (candidates as rows, the query
-// as the one column, one thread), the matrix code: a pair's value depends only on
-// its two poses (pairwise.hpp), so these are the bits of pairwise_distances.
-// Queries are independent tasks taken from a shared counter, each computed by one
-// thread alone, so the result is the same bits for any thread count.
+// The same stage serves one query and a whole graph: a kd-tree (nanoflann) was
+// 2-6× slower per single query on 88,166 CMU frames even for easy queries, since
+// in 84 dimensions its cells are split along few of them (bench/README.md).
+//
+// Distances are computed by PairDistances (the matrix kernels on chosen pairs):
+// a pair's value depends only on its two poses (pairwise.hpp), so these are the
+// bits of pairwise_distances. Queries are independent tasks taken from a shared
+// counter, each computed by one thread alone, so the result is the same bits for
+// any thread count.
 #include "posegeo/knn.hpp"
 
 #include <omp.h>
@@ -35,7 +41,6 @@
 #include <mutex>
 #include <optional>
 #include <Eigen/Eigenvalues>
-#include <nanoflann.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -108,18 +113,6 @@ RowMatrixXd select_columns(const RowMatrixXd& m, const std::vector<int>& cols) {
   return out;
 }
 
-struct Dataset {
-  const RowMatrixXd& x;
-  std::size_t kdtree_get_point_count() const { return static_cast<std::size_t>(x.rows()); }
-  double kdtree_get_pt(Index i, std::size_t d) const { return x(i, static_cast<Eigen::Index>(d)); }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Adaptor<double, Dataset, double, Index>, Dataset, -1,
-                                                  Index>;
-
 // Which rows a query may not have as neighbours.
 struct Exclusion {
   const KnnOptions& o;
@@ -133,56 +126,6 @@ struct Exclusion {
 };
 
 using Cand = std::pair<double, Index>;  // (squared bound or distance, row)
-
-// The k0 nearest non-excluded rows by the bound.
-class FilteredKnn {
- public:
-  FilteredKnn(std::size_t capacity, const Exclusion& ex, std::size_t q, std::vector<Cand>& out)
-      : cap_(capacity), ex_(ex), q_(q), out_(out) {
-    out_.clear();
-  }
-  std::size_t size() const { return out_.size(); }
-  bool full() const { return out_.size() == cap_; }
-  double worstDist() const { return full() ? out_.back().first : std::numeric_limits<double>::max(); }
-  bool addPoint(double d, Index j) {
-    if (ex_(q_, j)) return true;
-    const Cand c{d, j};
-    if (full()) {
-      if (!(c < out_.back())) return true;
-      out_.pop_back();
-    }
-    out_.insert(std::upper_bound(out_.begin(), out_.end(), c), c);
-    return true;
-  }
-
- private:
-  std::size_t cap_;
-  const Exclusion& ex_;
-  std::size_t q_;
-  std::vector<Cand>& out_;
-};
-
-// Every non-excluded row with squared bound < radius.
-class FilteredRadius {
- public:
-  FilteredRadius(double radius_sq, const Exclusion& ex, std::size_t q, std::vector<Cand>& out)
-      : r_(radius_sq), ex_(ex), q_(q), out_(out) {
-    out_.clear();
-  }
-  std::size_t size() const { return out_.size(); }
-  bool full() const { return true; }
-  double worstDist() const { return r_; }
-  bool addPoint(double d, Index j) {
-    if (d < r_ && !ex_(q_, j)) out_.emplace_back(d, j);
-    return true;
-  }
-
- private:
-  double r_;
-  const Exclusion& ex_;
-  std::size_t q_;
-  std::vector<Cand>& out_;
-};
 
 // The k best (distance, row) so far, ascending, ties by the smaller row.
 struct Best {
@@ -218,8 +161,7 @@ struct Search {
   const Eigen::VectorXd& pnorm;  // squared norms of their projections (dense stage)
   double max_pnorm;
   const RowMatrixXd& qfeat;  // query features (the same columns and centre)
-  const RowMatrixXd& qproj;  // their projections (dense stage)
-  const Tree* tree;          // kd-tree stage, or null: dense stage
+  const RowMatrixXd& qproj;  // their projections
   const Exclusion& ex;
   const PairDistances& pairs;  // the measure, the matrix's bits
   std::size_t k;
@@ -267,21 +209,6 @@ struct Search {
       dist_out[i] = best.v[i].first;
     }
     return evaluated;
-  }
-
-  // kd-tree stage: the k nearest by the bound, then a radius search.
-  std::size_t run_tree(std::size_t q, Work& w, std::int64_t* idx_out, double* dist_out) const {
-    const double* x = qfeat.row(static_cast<Eigen::Index>(q)).data();
-    Best best{k, {}};
-    FilteredKnn first(k, ex, q, w.first);
-    tree->findNeighbors(first, x, nanoflann::SearchParams(32, 0.0f, false));
-    if (w.first.size() < k) too_few(q, w.first.size());
-    w.chunk_rows.clear();
-    for (const Cand& c : w.first) w.chunk_rows.push_back(c.second);
-    std::size_t evaluated = evaluate(w, q, w.chunk_rows.data(), w.chunk_rows.size(), best);
-    FilteredRadius near(threshold_sq(best.kth()), ex, q, w.cands);
-    tree->findNeighbors(near, x, nanoflann::SearchParams(32, 0.0f, false));
-    return evaluated + finish(q, w, best, idx_out, dist_out);
   }
 
   // Dense stage, on the projection of the features onto their first principal
@@ -384,11 +311,9 @@ int feature_kind(Metric m) {
 
 }  // namespace
 
-// Query batches of at least this many go to the dense stage (blocks of kBlock
-// queries: one GEMM each, then two scans of the bounds per query); fewer, to the
-// kd-tree. bench/knn_bench.cpp compares the two (bench/README.md).
-constexpr std::size_t kDenseMin = 64, kBlock = 64;
-constexpr Eigen::Index kAxes = 24;  // principal axes of the dense stage
+// Queries in blocks of kBlock: one GEMM each, then two scans of the bounds per query.
+constexpr std::size_t kBlock = 64;
+constexpr Eigen::Index kAxes = 24;  // principal axes of the projected bound
 
 struct KnnIndex::Impl {
   Skeleton s;
@@ -402,12 +327,9 @@ struct KnnIndex::Impl {
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> projf;  // in float, for the GEMM
   Eigen::VectorXd pnorm;   // squared norms of proj's rows
   double max_pnorm = 0;
-  Dataset data{feat};
-  mutable std::once_flag tree_once;
   mutable std::mutex pairs_mutex;
   mutable std::shared_ptr<const PairDistances> pairs_base;  // (db, db) for the last options
   mutable PairwiseOptions pairs_options;
-  mutable std::unique_ptr<Tree> tree;
 
   Impl(const Skeleton& sk, const Eigen::Ref<const RowMatrixXd>& database, Metric m) : s(sk), db(database), metric(m) {
     if (db.rows() >= static_cast<Eigen::Index>(std::numeric_limits<Index>::max()))
@@ -429,12 +351,6 @@ struct KnnIndex::Impl {
     max_pnorm = pnorm.size() > 0 ? pnorm.maxCoeff() : 0.0;
   }
 
-  const Tree& kd_tree() const {
-    std::call_once(tree_once, [&] {
-      tree = std::make_unique<Tree>(static_cast<int>(cols.size()), data, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-    });
-    return *tree;
-  }
   // Graph: the queries are database rows first… first + count − 1 (count = npos: to the end).
   KnnResult run(const Eigen::Ref<const RowMatrixXd>& queries, bool graph, KnnOptions o, std::size_t first = 0,
                 std::size_t count = std::size_t(-1)) const {
@@ -486,7 +402,6 @@ struct KnnIndex::Impl {
     const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> qpf =
         graph ? Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>() : qp.cast<float>();
     const Exclusion ex{o, graph};
-    const bool dense = nq >= kDenseMin;
     // The database side's tables are built once per index and options.
     std::shared_ptr<const PairDistances> base;
     {
@@ -502,11 +417,10 @@ struct KnnIndex::Impl {
         graph ? std::nullopt : std::optional<PairDistances>(std::in_place, *base, queries);
     const PairDistances& pair_distances = graph ? *base : *own;
     const Search search{s,  db, queries, feat, pnorm, max_pnorm, graph ? feat : qf, graph ? proj : qp,
-                        dense ? nullptr : &kd_tree(), ex, pair_distances,
+                        ex, pair_distances,
                         static_cast<std::size_t>(o.k), o.metric == Metric::Geodesic ? std::size_t{1} : std::size_t{8}};
-    // Tasks: blocks of kBlock queries (dense) or single queries (kd-tree), fixed
-    // whatever the thread count.
-    const std::size_t block = dense ? kBlock : 1, tasks = (nq + block - 1) / block;
+    // Tasks: blocks of kBlock queries, fixed whatever the thread count.
+    const std::size_t block = kBlock, tasks = (nq + block - 1) / block;
 
     // Queries are tasks from a shared counter (as run_tasks in src/measures).
     using clock = std::chrono::steady_clock;
@@ -530,16 +444,12 @@ struct KnnIndex::Impl {
           const std::size_t q0 = q_first + t * block, q1 = std::min(q_first + nq, q0 + block);
           auto idx = [&](std::size_t q) { return r.indices.row(static_cast<Eigen::Index>(q - q_first)).data(); };
           auto dist = [&](std::size_t q) { return r.distances.row(static_cast<Eigen::Index>(q - q_first)).data(); };
-          if (dense) {
-            const auto& qsrc = graph ? projf : qpf;
-            w.G.resize(feat.rows(), static_cast<Eigen::Index>(q1 - q0));
-            w.G.noalias() = projf * qsrc.middleRows(static_cast<Eigen::Index>(q0),
-                                                   static_cast<Eigen::Index>(q1 - q0)).transpose();
-            for (std::size_t q = q0; q < q1; ++q)
-              mine += search.run_dense(q, w.G.col(static_cast<Eigen::Index>(q - q0)).data(), w, idx(q), dist(q));
-          } else {
-            mine += search.run_tree(q0, w, idx(q0), dist(q0));
-          }
+          const auto& qsrc = graph ? projf : qpf;
+          w.G.resize(feat.rows(), static_cast<Eigen::Index>(q1 - q0));
+          w.G.noalias() = projf * qsrc.middleRows(static_cast<Eigen::Index>(q0),
+                                                 static_cast<Eigen::Index>(q1 - q0)).transpose();
+          for (std::size_t q = q0; q < q1; ++q)
+            mine += search.run_dense(q, w.G.col(static_cast<Eigen::Index>(q - q0)).data(), w, idx(q), dist(q));
           const std::size_t now_done = done.fetch_add(q1 - q0, std::memory_order_relaxed) + (q1 - q0);
           if (reporter) {
             const auto now = clock::now();
