@@ -8,9 +8,9 @@
 //   geodesic-approx  φ = F(θ)              (triangle inequality over the N segments)
 //   geodesic         φ = F(θ)              (a curve is at least as long as its chord)
 //   spheres          φ = (l_b·u_b/‖u_b‖)_b (per bone, chord 2·l_b·sin(∠/2) ≤ arc l_b·∠)
-// A kd-tree (nanoflann) over φ of the database gives each query its candidates
-// in increasing bound order; D is evaluated on them until the next bound
-// exceeds the k-th best D found. The result is exact, and every distance is
+// A float GEMM on the first principal axes of φ (a projection: still a lower
+// bound) picks each query's candidates, which get their full bound and then D
+// in increasing bound order, until the next bound exceeds the k-th best D found. The result is exact, and every distance is
 // computed by the distance-matrix code (cross_distances, pairwise.hpp) on the
 // same two poses, so it is the same bits as pairwise_distances on those rows.
 #include <Eigen/Core>
@@ -55,8 +55,8 @@ struct KnnResult {
   std::size_t pairs_total = 0;      // (query, database row) pairs brute force evaluates: queries·n (graph: n·(n − 1))
 };
 
-// A database prepared for many searches: its bound features and kd-tree, built
-// once (O(n log n)); searches are then independent of one another. The index
+// A database prepared for many searches: its bound features and their principal
+// axes, built once (O(n)); searches are then independent of one another. The index
 // serves every metric with the same bound features as `metric` (position,
 // geodesic-approx and geodesic share F). It keeps its own copy of the poses.
 class KnnIndex {
