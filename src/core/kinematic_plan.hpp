@@ -32,10 +32,26 @@ struct JointPlan {
   std::vector<int> steps;
 };
 
+// One bone as the forward-kinematics pass (src/kinematics/fk_pass.hpp) reads it,
+// packed, so that the pass's tables stay in L1 beside its frames and positions
+// (read from Bone and JointPlan, the line kernel ran 15% slower).
+struct PassBone {
+  int bone = 0, parent = -1;
+  int dof_offset = 0, ndof = 0;
+  int first_step = 0;  // this bone's steps in KinematicPlan::step_dof / step_axis
+  bool leaf = true, fixed_parent = true, K_identity = true, has_offset = false;
+  double A[9]{};       // column-major: C_b when fixed_parent, else K_b
+  double end[3]{};     // e_b
+  double t[3]{};       // the placement: C_parent·t_b (world) when fixed_parent, else t_b
+};
+
 struct KinematicPlan {
   std::vector<JointPlan> bones;    // per bone
   std::vector<int> subtree_end;    // per entry i of Skeleton::order: one past the last descendant of order[i]
   std::vector<int> breadth_order;  // bones level by level (parents first): independent chains interleave
+  std::vector<PassBone> pass;      // the bones of breadth_order, packed for the pass
+  std::vector<int> step_dof;       // per step of pass: the dof within its bone (JointPlan::steps)
+  std::vector<Axis> step_axis;     // and its axis
 };
 
 inline const KinematicPlan& plan(const Skeleton& s) { return detail_plan(s); }

@@ -145,6 +145,31 @@ void Skeleton::finalize() {
     jp.steps.resize(nd);
     for (int i = 0; i < nd; ++i) jp.steps[i] = bone.product == DofProduct::FirstAppliedFirst ? nd - 1 - i : i;
   }
+  for (int b : plan->breadth_order) {
+    const Bone& bone = bones[b];
+    const detail::JointPlan& jp = plan->bones[b];
+    detail::PassBone& pb = plan->pass.emplace_back();
+    pb.bone = b;
+    pb.parent = bone.parent;
+    pb.dof_offset = bone.dof_offset;
+    pb.ndof = static_cast<int>(bone.dofs.size());
+    pb.first_step = static_cast<int>(plan->step_dof.size());
+    for (int k : jp.steps) {
+      plan->step_dof.push_back(k);
+      plan->step_axis.push_back(bone.dofs[k]);
+    }
+    pb.leaf = jp.leaf;
+    pb.fixed_parent = jp.fixed_parent;
+    pb.K_identity = jp.K_identity;
+    pb.has_offset = jp.has_offset;
+    const Eigen::Matrix3d& A = jp.fixed_parent ? bone.C : jp.K;
+    for (int e = 0; e < 9; ++e) pb.A[e] = A.data()[e];
+    const Eigen::Vector3d& t = jp.fixed_parent ? jp.fixed_offset : jp.offset;
+    for (int r = 0; r < 3; ++r) {
+      pb.end[r] = jp.end[r];
+      pb.t[r] = t[r];
+    }
+  }
   if (!root.position.allFinite() || !root.orientation.allFinite() || !root.offset.allFinite())
     fail(0, "root has a non-finite number");
   root.C = euler_rotation(root.axis_order, root.orientation.data());

@@ -4,8 +4,7 @@
 #include <string>
 
 #include "../core/kinematic_plan.hpp"
-#include "fk_batch.hpp"
-#include "fk_single.hpp"
+#include "fk_pass.hpp"
 #include "scratch.hpp"
 #include "posegeo/kinematics.hpp"
 
@@ -14,10 +13,20 @@ namespace {
 
 using detail::Scratch;
 
-// Poses per batch pass: two AVX-512 registers per quantity, so that two
-// independent chains of operations hide each other's latency (16 measured
-// 25% faster than 8, and 32 no better).
-constexpr int kBatchLanes = 16;
+// Poses per batch pass: one vector register per quantity (8 with AVX-512, 4
+// with AVX, 2 with SSE2): wider lanes, GCC vectors wider than any register,
+// ran slower. Measured on Zen 4 (AVX-512), 1024 CMU poses
+// take 145 µs at 8 lanes, 160 µs at 4 and 290 µs at 16.
+#if defined(__AVX512F__)
+constexpr int kBatchLanes = 8;
+#elif defined(__AVX__)
+constexpr int kBatchLanes = 4;
+#else
+constexpr int kBatchLanes = 2;
+#endif
+typedef double BatchLanes __attribute__((vector_size(8 * kBatchLanes)));  // 64-byte aligned (Scratch)
+using detail::lanes::Col;
+using detail::lanes::vec4;
 
 thread_local Scratch scratch;
 
@@ -35,10 +44,10 @@ void forward_kinematics(const Skeleton& s, const Eigen::Ref<const Eigen::VectorX
   if (F.size() != 3 * s.joints()) throw std::invalid_argument("forward_kinematics: F has the wrong size");
   const std::size_t nd = s.dofs;
   double* a[4];
-  scratch.get({nd, nd, detail::single_frames_size(s), detail::single_positions_size(s)}, a);
+  scratch.get({nd, nd, detail::kPad * detail::fk_frames_size(s), detail::kPad * detail::fk_positions_size(s)}, a);
   auto [sn, cs, frames, pos] = a;
   detail::sincos_array(theta.data(), sn, cs, s.dofs);
-  detail::fk_single<false, false>(s, sn, cs, frames, pos, nullptr);
+  detail::fk_pass<double, false, false>(s, sn, cs, reinterpret_cast<vec4*>(frames), reinterpret_cast<vec4*>(pos));
   for (int j = 0; j < s.joints(); ++j)
     for (int r = 0; r < 3; ++r) F[3 * j + r] = pos[detail::kPad * j + r];
 }
@@ -72,10 +81,10 @@ void bone_directions(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>&
   if (u.cols() != s.num_bones()) throw std::invalid_argument("bone_directions: u has the wrong size");
   const std::size_t nd = s.dofs;
   double* a[4];
-  scratch.get({nd, nd, detail::single_frames_size(s), detail::single_positions_size(s)}, a);
+  scratch.get({nd, nd, detail::kPad * detail::fk_frames_size(s), detail::kPad * detail::fk_positions_size(s)}, a);
   auto [sn, cs, frames, pos] = a;
   detail::sincos_array(theta.data(), sn, cs, s.dofs);
-  detail::fk_single<false, true>(s, sn, cs, frames, pos, nullptr);
+  detail::fk_pass<double, false, true>(s, sn, cs, reinterpret_cast<vec4*>(frames), reinterpret_cast<vec4*>(pos));
   // u_b = R_b·d_b = Q_b·C_b⁻¹·d_b, plus the placement's direction Q_parent·t̂_b
   // (BVH segments: parent joint to this one; ASF bones have t_b = 0).
   const detail::KinematicPlan& plan = detail::plan(s);
@@ -107,7 +116,8 @@ void forward_kinematics_batch(const Skeleton& s, const Eigen::Ref<const RowMatri
     throw std::invalid_argument("forward_kinematics_batch: out must be poses × 3·joints");
   const std::size_t nd = s.dofs;
   double* a[5];
-  scratch.get({W * nd, W * nd, W * nd, W * detail::batch_frames_size(s), W * detail::batch_positions_size(s)}, a);
+  constexpr std::size_t col = sizeof(Col<BatchLanes>) / sizeof(double);
+  scratch.get({W * nd, W * nd, W * nd, col * detail::fk_frames_size(s), col * detail::fk_positions_size(s)}, a);
   auto [th, sn, cs, frames, pos] = a;
   const Eigen::Index poses = thetas.rows();
   // Full blocks of W lanes; a short last block, padded with copies of its last
@@ -121,7 +131,10 @@ void forward_kinematics_batch(const Skeleton& s, const Eigen::Ref<const RowMatri
       for (std::size_t k = 0; k < nd; ++k) th[k * W + l] = row[k];
     }
     detail::sincos_array(th, sn, cs, static_cast<int>(W * nd));
-    detail::fk_batch_pass<W>(s, sn, cs, frames, pos);
+    detail::fk_pass<BatchLanes, false, false>(s, reinterpret_cast<const BatchLanes*>(sn),
+                                              reinterpret_cast<const BatchLanes*>(cs),
+                                              reinterpret_cast<Col<BatchLanes>*>(frames),
+                                              reinterpret_cast<Col<BatchLanes>*>(pos));
     for (int l = 0; l < lanes; ++l) {
       double* row = out.data() + (p0 + l) * out.outerStride();
       for (int e = 0; e < m; ++e) row[e] = pos[e * W + l];

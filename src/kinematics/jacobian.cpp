@@ -4,7 +4,7 @@
 // below b's end about the line through b's pivot s_b (its start point: the
 // parent's end for ASF, the joint itself for BVH), so
 //   ∂p_j/∂θ_k = w_k × (p_j − s_b)  for every joint j in that subtree, 0 elsewhere.
-// fk_single<kAxes> yields every w_k and s_b with the positions in one pass.
+// fk_pass<kAxes> yields every w_k and s_b with the positions in one pass.
 // GCC 12 flags Eigen's AVX-512 product kernel (used by metric_tensor) with
 // false -Wmaybe-uninitialized warnings.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "fk_single.hpp"
+#include "fk_pass.hpp"
 #include "scratch.hpp"
 #include "posegeo/kinematics.hpp"
 
@@ -38,12 +38,15 @@ PoseAxes pose_axes(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& t
                                 " entries, the skeleton " + std::to_string(s.dofs) + " dofs");
   const std::size_t nd = s.dofs;
   double* a[6];
-  scratch.get({nd, nd, detail::single_frames_size(s), detail::single_positions_size(s), detail::single_axes_size(s),
-               detail::single_pivots_size(s)},
+  constexpr std::size_t pad = detail::kPad;
+  scratch.get({nd, nd, pad * detail::fk_frames_size(s), pad * detail::fk_positions_size(s), pad * nd,
+               pad * static_cast<std::size_t>(s.num_bones())},
               a);
   auto [sn, cs, frames, pos, axes, pivots] = a;
   detail::sincos_array(theta.data(), sn, cs, s.dofs);
-  detail::fk_single<true, false>(s, sn, cs, frames, pos, axes, pivots);
+  using detail::lanes::vec4;
+  detail::fk_pass<double, true, false>(s, sn, cs, reinterpret_cast<vec4*>(frames), reinterpret_cast<vec4*>(pos),
+                                       reinterpret_cast<vec4*>(axes), reinterpret_cast<vec4*>(pivots));
   return {pos, axes, pivots};
 }
 

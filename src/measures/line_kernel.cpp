@@ -7,8 +7,9 @@
 #include <optional>
 #include <vector>
 
+#include "../kinematics/fk_pass.hpp"
 #include "pairwise_kernels.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/kinematics.hpp"
 #include "pairwise_scratch.hpp"
 #include "pairwise_simd.hpp"
 #include "pairwise_tiles.hpp"
@@ -19,69 +20,18 @@ using namespace simd;
 
 LinePlan make_line_plan(const Skeleton& s) {
   LinePlan p;
+  p.skeleton = s;
   p.dofs = s.dofs;
   p.joints = s.joints();
   p.fixed_pos.assign(3 * static_cast<std::size_t>(p.joints), 0.0);
-  const int n = s.num_bones();
-  std::vector<int> slot_of(n, -1);
-  std::vector<bool> moving(n, false);
-  const KinematicPlan& kp = plan(s);
-  for (int i = 0; i < n; ++i) {
-    const int b = s.order[i];
-    const Bone& B = s.bones[b];
-    const JointPlan& L = kp.bones[b];
-    const int parent = B.parent;
-    const bool leaf = kp.subtree_end[i] == i + 1;
-    const Eigen::Vector3d& offset = L.end;
-    moving[b] = !L.fixed_parent || !B.dofs.empty();
-    if (!moving[b]) {
-      // Constant: p_b = p_parent + C_parent·t_b + C_b·offset (Q_b = C_b), evaluated once here.
-      const double* P0 = &p.fixed_pos[3 * (parent + 1)];
-      for (int r = 0; r < 3; ++r)
-        p.fixed_pos[3 * (b + 1) + r] = (P0[r] + L.fixed_offset[r]) + (B.C.row(r).dot(offset));
+  // Constant joints do not depend on θ: F(0) places them with the pass's own bits.
+  const Eigen::VectorXd F0 = forward_kinematics(s, Eigen::VectorXd::Zero(s.dofs));
+  for (int b : plan(s).breadth_order) {
+    if (!constant_bone(s, b)) {
+      p.moving.push_back(b + 1);
       continue;
     }
-    LineStep st;
-    st.leaf = leaf;
-    st.parent_fixed = L.fixed_parent;
-    st.K_identity = L.K_identity;
-    st.has_offset = L.has_offset;
-    st.ndof = static_cast<int>(B.dofs.size());
-    if (st.ndof > LineStep::kMaxDofs)
-      throw UsageError("geodesic-approx matrices: bone '" + B.name + "' has more than " +
-                       std::to_string(LineStep::kMaxDofs) + " dofs");
-    for (int k = 0; k < st.ndof; ++k) {
-      st.dof[k] = L.steps[k];
-      st.axis[k] = B.dofs[L.steps[k]];
-    }
-    st.dof0 = B.dof_offset;
-    st.joint = b + 1;
-    st.parent_joint = parent + 1;
-    st.parent_slot = parent >= 0 ? slot_of[parent] : -1;
-    for (int e = 0; e < 9; ++e) {
-      st.C[e] = B.C.data()[e];
-      st.K[e] = L.K.data()[e];
-    }
-    const Eigen::Vector3d offset_K = L.K * offset;
-    for (int r = 0; r < 3; ++r) {
-      st.offset[r] = offset[r];
-      st.offset_K[r] = offset_K[r];
-      st.t[r] = L.offset[r];
-      st.t_fixed[r] = L.fixed_offset[r];
-    }
-    if (!leaf) {
-      if (L.fixed_parent) {
-        st.frame = LineStep::Frame::kFixed;
-      } else if (L.K_identity) {
-        st.frame = st.ndof == 0 ? LineStep::Frame::kAlias : LineStep::Frame::kCopy;
-      } else {
-        st.frame = LineStep::Frame::kMulK;
-      }
-      st.slot = st.frame == LineStep::Frame::kAlias ? st.parent_slot : p.slots++;
-      slot_of[b] = st.slot;
-    }
-    p.steps.push_back(st);
-    p.moving.push_back(b + 1);
+    for (int r = 0; r < 3; ++r) p.fixed_pos[3 * (b + 1) + r] = F0[3 * (b + 1) + r];
   }
   return p;
 }
@@ -89,17 +39,22 @@ LinePlan make_line_plan(const Skeleton& s) {
 LineFlops line_flops(const LinePlan& p) {
   LineFlops f;
   const double fma = 2, op = 1;
+  const Skeleton& s = p.skeleton;
+  const KinematicPlan& kp = plan(s);
   f.point = p.dofs * (2 * op + 2 * fma);  // recurrence
-  for (const LineStep& st : p.steps) {
-    if (!st.leaf) {
-      if (st.frame == LineStep::Frame::kMulK) f.point += 9 * (op + 2 * fma);
-      f.point += st.ndof * 6 * (op + fma);  // two columns, three rows, mul + FMA each
-      f.point += 3 * 3 * fma;               // p = p_parent + Q·offset
+  for (int b : kp.breadth_order) {
+    if (constant_bone(s, b)) continue;
+    const JointPlan& L = kp.bones[b];
+    const int nd = static_cast<int>(s.bones[b].dofs.size());
+    if (L.has_offset && !L.fixed_parent) f.point += 3 * 3 * fma;  // s = p_parent + Q_parent·t
+    if (!L.leaf) {
+      if (!L.fixed_parent && !L.K_identity) f.point += 9 * (op + 2 * fma);
+      f.point += nd * 6 * (op + fma);  // two columns, three rows, mul + FMA each
     } else {
-      f.point += st.ndof * 2 * (op + fma);  // one vector, mul + FMA per component
-      if (!st.parent_fixed && !st.K_identity && st.ndof > 0) f.point += 3 * (op + 2 * fma);
-      f.point += 3 * 3 * fma;
+      f.point += nd * 2 * (op + fma);  // one vector, mul + FMA per component
+      if (!L.fixed_parent && !L.K_identity) f.point += 3 * (op + 2 * fma);
     }
+    f.point += 3 * 3 * fma;     // p = s + Q·offset
     f.point += 3 * (op + fma);  // segment: difference, squared sum
   }
   f.point += 2 * op + op;       // x + y + z, √, running sum
@@ -111,135 +66,36 @@ LineFlops line_flops(const LinePlan& p) {
 
 namespace {
 
-// Q ← Q·R_a(θ): with (i, j) the two axes after a, q_i' = c·q_i + s·q_j, q_j' = c·q_j − s·q_i.
-// Q is a local array indexed by constants only, so it lives in registers.
-template <int I, int J>
-POSEGEO_INLINE void rotate_columns(vd (&Q)[9], vd c, vd s) {
-  for (int r = 0; r < 3; ++r) {
-    const vd a = Q[3 * I + r], b = Q[3 * J + r];
-    Q[3 * I + r] = c * a + s * b;
-    Q[3 * J + r] = c * b - s * a;
-  }
-}
+using P3 = lanes::Col<vd>;  // a 3-vector of W poses
 
-POSEGEO_INLINE void rotate_columns(vd (&Q)[9], Axis axis, vd c, vd s) {
-  switch (axis) {
-    case Axis::X: rotate_columns<1, 2>(Q, c, s); break;
-    case Axis::Y: rotate_columns<2, 0>(Q, c, s); break;
-    case Axis::Z: rotate_columns<0, 1>(Q, c, s); break;
-  }
-}
-
-// v ← R_a(θ)·v: v_i' = c·v_i − s·v_j, v_j' = s·v_i + c·v_j.
-template <int I, int J>
-POSEGEO_INLINE void rotate_vector(vd (&v)[3], vd c, vd s) {
-  const vd a = v[I], b = v[J];
-  v[I] = c * a - s * b;
-  v[J] = s * a + c * b;
-}
-
-POSEGEO_INLINE void rotate_vector(vd (&v)[3], Axis axis, vd c, vd s) {
-  switch (axis) {
-    case Axis::X: rotate_vector<1, 2>(v, c, s); break;
-    case Axis::Y: rotate_vector<2, 0>(v, c, s); break;
-    case Axis::Z: rotate_vector<0, 1>(v, c, s); break;
-  }
-}
-
-// p = base + A·v, A column-major (lanes or constants).
-template <class M, class V>
-POSEGEO_INLINE void add_mul(const vd* base, const M& A, const V& v, vd& p0, vd& p1, vd& p2) {
-  p0 = A[6] * v[2] + (A[3] * v[1] + (A[0] * v[0] + base[0]));
-  p1 = A[7] * v[2] + (A[4] * v[1] + (A[1] * v[0] + base[1]));
-  p2 = A[8] * v[2] + (A[5] * v[1] + (A[2] * v[0] + base[2]));
-}
-
-// One forward-kinematics pass over the lanes. cs: [dof][cos, sin]; frames:
-// [slot][3×3 column-major]; pos: [joint][xyz] (constant joints already set).
-// Returns Σ over the moving joints of ‖pos − prev‖² per lane. One copy of this
-// code computes every F (ends and interior points), so equal poses give equal bits.
-[[gnu::noinline]] vd fk_pass(const LinePlan& p, const vd* __restrict cs, vd* __restrict frames,
-                             vd* __restrict pos, const vd* __restrict prev) {
+// One interior point: forward kinematics of the lanes' θ (sin s, cos c per dof)
+// into pos, returning Σ over the moving joints of ‖pos − prev‖² per lane. One
+// copy of this code computes every F (ends and interior points), so equal poses
+// give equal bits.
+[[gnu::noinline]] vd line_point(const LinePlan& p, const vd* __restrict s, const vd* __restrict c,
+                                P3* __restrict frames, P3* __restrict pos, const P3* __restrict prev) {
   vd sx = splat(0.0), sy = splat(0.0), sz = splat(0.0);
-  for (const LineStep& st : p.steps) {
-    const vd* P0 = pos + 3 * st.parent_joint;
-    const vd* t = cs + 2 * st.dof0;
-    vd p0, p1, p2;
-    vd pivot[3];
-    if (st.has_offset) {  // s = p_parent + Q_parent·t
-      if (st.parent_fixed) {
-        for (int r = 0; r < 3; ++r) pivot[r] = P0[r] + st.t_fixed[r];
-      } else {
-        add_mul(P0, frames + 9 * st.parent_slot, st.t, pivot[0], pivot[1], pivot[2]);
-      }
-      P0 = pivot;
-    }
-    if (!st.leaf) {
-      // Q = Q_parent·K·R_n·…·R_1 in registers, right-multiplied from the last dof to the first.
-      vd Q[9];
-      const vd* Qp = st.parent_slot >= 0 ? frames + 9 * st.parent_slot : nullptr;
-      switch (st.frame) {
-        case LineStep::Frame::kFixed:
-          for (int e = 0; e < 9; ++e) Q[e] = splat(st.C[e]);
-          break;
-        case LineStep::Frame::kAlias:
-        case LineStep::Frame::kCopy:
-          for (int e = 0; e < 9; ++e) Q[e] = Qp[e];
-          break;
-        case LineStep::Frame::kMulK:
-          for (int col = 0; col < 3; ++col)
-            for (int r = 0; r < 3; ++r)
-              Q[3 * col + r] = Qp[6 + r] * st.K[3 * col + 2] + (Qp[3 + r] * st.K[3 * col + 1] + Qp[r] * st.K[3 * col]);
-          break;
-      }
-      for (int i = 0; i < st.ndof; ++i) rotate_columns(Q, st.axis[i], t[2 * st.dof[i]], t[2 * st.dof[i] + 1]);
-      if (st.frame != LineStep::Frame::kAlias) {
-        vd* out = frames + 9 * st.slot;
-        for (int e = 0; e < 9; ++e) out[e] = Q[e];
-      }
-      add_mul(P0, Q, st.offset, p0, p1, p2);
-    } else {
-      // Leaf: p = p_parent + Q_parent·K·(R_n·…·R_1·offset).
-      const double* o = st.ndof == 0 ? st.offset_K : st.offset;
-      vd v[3] = {splat(o[0]), splat(o[1]), splat(o[2])};
-      for (int i = st.ndof - 1; i >= 0; --i) rotate_vector(v, st.axis[i], t[2 * st.dof[i]], t[2 * st.dof[i] + 1]);
-      if (st.parent_fixed) {
-        add_mul(P0, st.C, v, p0, p1, p2);
-      } else {
-        if (!st.K_identity && st.ndof > 0) {
-          const double* K = st.K;
-          const vd u0 = K[6] * v[2] + (K[3] * v[1] + K[0] * v[0]);
-          const vd u1 = K[7] * v[2] + (K[4] * v[1] + K[1] * v[0]);
-          const vd u2 = K[8] * v[2] + (K[5] * v[1] + K[2] * v[0]);
-          v[0] = u0, v[1] = u1, v[2] = u2;
-        }
-        add_mul(P0, frames + 9 * st.parent_slot, v, p0, p1, p2);
-      }
-    }
-    vd* P = pos + 3 * st.joint;
-    P[0] = p0, P[1] = p1, P[2] = p2;
-    const vd* Pp = prev + 3 * st.joint;
-    const vd dx = p0 - Pp[0], dy = p1 - Pp[1], dz = p2 - Pp[2];
+  fk_pass<vd, false, false, true>(p.skeleton, s, c, frames, pos, nullptr, nullptr, [&](int j, const P3& P) {
+    const P3& Pp = prev[j];
+    const vd dx = P.r[0] - Pp.r[0], dy = P.r[1] - Pp.r[1], dz = P.r[2] - Pp.r[2];
     sx = dx * dx + sx;
     sy = dy * dy + sy;
     sz = dz * dz + sz;
-  }
+  });
   return sz + (sy + sx);
 }
 
 constexpr int kAnchor = 16;  // interior points between fresh sincos evaluations
 
 struct Work {
-  std::vector<vd> cs, d, th0, dth, frames, pos[2];
+  std::vector<vd> c, s, dc, ds, th0, dth;  // per dof: cos, sin of θ and of δ; θ₀; θ_N − θ₀
+  std::vector<P3> frames, pos[2];
   explicit Work(const LinePlan& p) {
-    cs.resize(2 * p.dofs);
-    d.resize(2 * p.dofs);
-    th0.resize(p.dofs);
-    dth.resize(p.dofs);
-    frames.resize(9 * std::max(1, p.slots));
+    for (auto* v : {&c, &s, &dc, &ds, &th0, &dth}) v->resize(p.dofs);
+    frames.resize(fk_frames_size(p.skeleton));
     for (auto& b : pos) {
-      b.resize(3 * p.joints);
-      for (int e = 0; e < 3 * p.joints; ++e) b[e] = splat(p.fixed_pos[e]);
+      b.resize(p.joints);
+      for (int j = 0; j < p.joints; ++j) b[j] = lanes::col_const<vd>(&p.fixed_pos[3 * j]);
     }
   }
 };
@@ -300,12 +156,12 @@ struct PoseTables {
         store(&th_t[k * ld + g], x);
         store(&cs_t[(2 * k) * ld + g], c);
         store(&cs_t[(2 * k + 1) * ld + g], s);
-        w.cs[2 * k] = c;
-        w.cs[2 * k + 1] = s;
+        w.c[k] = c;
+        w.s[k] = s;
       }
-      fk_pass(p, w.cs.data(), w.frames.data(), w.pos[0].data(), w.pos[1].data());
+      line_point(p, w.s.data(), w.c.data(), w.frames.data(), w.pos[0].data(), w.pos[1].data());
       for (std::size_t m = 0; m < p.moving.size(); ++m)
-        for (int e = 0; e < 3; ++e) store(&f_t[(3 * m + e) * ld + g], w.pos[0][3 * p.moving[m] + e]);
+        for (int e = 0; e < 3; ++e) store(&f_t[(3 * m + e) * ld + g], w.pos[0][p.moving[m]].r[e]);
     }
     for (std::ptrdiff_t i = 0; i < poses; ++i) {
       for (int k = 0; k < 2 * dofs; ++k) cs_r[i * 2 * dofs + k] = cs_t[k * ld + i];
@@ -336,41 +192,41 @@ struct PoseTables {
     w.dth[k] = dt;
     const vd delta = dt * inv_n;
     slow |= sincos_slow_lanes(delta);
-    vsincos_fast(delta, w.d[2 * k + 1], w.d[2 * k]);
-    w.cs[2 * k] = select(m, splat(csc[2 * k]), load(&L.cs_t[(2 * k) * L.ld + rb]));
-    w.cs[2 * k + 1] = select(m, splat(csc[2 * k + 1]), load(&L.cs_t[(2 * k + 1) * L.ld + rb]));
+    vsincos_fast(delta, w.ds[k], w.dc[k]);
+    w.c[k] = select(m, splat(csc[2 * k]), load(&L.cs_t[(2 * k) * L.ld + rb]));
+    w.s[k] = select(m, splat(csc[2 * k + 1]), load(&L.cs_t[(2 * k + 1) * L.ld + rb]));
   }
   if (any(slow)) [[unlikely]]
-    for (int k = 0; k < D; ++k) sincos_fix(w.dth[k] * inv_n, slow, w.d[2 * k + 1], w.d[2 * k]);
+    for (int k = 0; k < D; ++k) sincos_fix(w.dth[k] * inv_n, slow, w.ds[k], w.dc[k]);
 
   const double* fc = &B.f_r[c * B.fdims];
-  vd* prev = w.pos[0].data();
-  vd* cur = w.pos[1].data();
+  P3* prev = w.pos[0].data();
+  P3* cur = w.pos[1].data();
   for (std::size_t j = 0; j < p.moving.size(); ++j)
     for (int e = 0; e < 3; ++e)
-      prev[3 * p.moving[j] + e] = select(m, splat(fc[3 * j + e]), load(&L.f_t[(3 * j + e) * L.ld + rb]));
+      prev[p.moving[j]].r[e] = select(m, splat(fc[3 * j + e]), load(&L.f_t[(3 * j + e) * L.ld + rb]));
 
   vd total = splat(0.0);
   for (int n = 1; n < N; ++n) {
     if (n % kAnchor == 0) {
       const double f = static_cast<double>(n) / static_cast<double>(N);
-      for (int k = 0; k < D; ++k) vsincos(w.th0[k] + f * w.dth[k], w.cs[2 * k + 1], w.cs[2 * k]);
+      for (int k = 0; k < D; ++k) vsincos(w.th0[k] + f * w.dth[k], w.s[k], w.c[k]);
     } else {
       for (int k = 0; k < D; ++k) {
-        const vd c0 = w.cs[2 * k], s0 = w.cs[2 * k + 1], cd = w.d[2 * k], sd = w.d[2 * k + 1];
-        w.cs[2 * k] = c0 * cd - s0 * sd;
-        w.cs[2 * k + 1] = s0 * cd + c0 * sd;
+        const vd c0 = w.c[k], s0 = w.s[k], cd = w.dc[k], sd = w.ds[k];
+        w.c[k] = c0 * cd - s0 * sd;
+        w.s[k] = s0 * cd + c0 * sd;
       }
     }
-    total += vsqrt(fk_pass(p, w.cs.data(), w.frames.data(), cur, prev));
+    total += vsqrt(line_point(p, w.s.data(), w.c.data(), w.frames.data(), cur, prev));
     std::swap(prev, cur);
   }
   vd sx = splat(0.0), sy = splat(0.0), sz = splat(0.0);
   for (std::size_t j = 0; j < p.moving.size(); ++j) {
-    const vd* P = prev + 3 * p.moving[j];
-    const vd e0 = select(m, load(&L.f_t[(3 * j) * L.ld + rb]), splat(fc[3 * j])) - P[0];
-    const vd e1 = select(m, load(&L.f_t[(3 * j + 1) * L.ld + rb]), splat(fc[3 * j + 1])) - P[1];
-    const vd e2 = select(m, load(&L.f_t[(3 * j + 2) * L.ld + rb]), splat(fc[3 * j + 2])) - P[2];
+    const P3& P = prev[p.moving[j]];
+    const vd e0 = select(m, load(&L.f_t[(3 * j) * L.ld + rb]), splat(fc[3 * j])) - P.r[0];
+    const vd e1 = select(m, load(&L.f_t[(3 * j + 1) * L.ld + rb]), splat(fc[3 * j + 1])) - P.r[1];
+    const vd e2 = select(m, load(&L.f_t[(3 * j + 2) * L.ld + rb]), splat(fc[3 * j + 2])) - P.r[2];
     sx = e0 * e0 + sx;
     sy = e1 * e1 + sy;
     sz = e2 * e2 + sz;

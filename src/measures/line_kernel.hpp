@@ -10,10 +10,9 @@
 //     not drift;
 //   * F of the two ends comes from a per-pose table; only the N − 1 interior
 //     points are evaluated, by a forward-kinematics pass over the lanes;
-//   * the pass follows a plan fixed per skeleton: bones with no dof between
-//     them and the root are constant (their joints drop out of the sums as
-//     exact zeros), K_b = I products are skipped, pose-only root bones start
-//     from the constant C_b, leaves only rotate one vector;
+//   * the pass is forward kinematics' own (src/kinematics/fk_pass.hpp) over
+//     vector lanes; bones with no dof between them and the root are constant
+//     and skipped (their joints would add exact zeros to the sums);
 //   * each segment's squared length is summed while the pass writes the joints.
 // Every lane runs the same instructions, so a pair's value is the same bits in
 // any lane, group or thread.
@@ -28,34 +27,14 @@
 
 namespace posegeo::detail {
 
-struct LineStep {
-  enum class Frame : std::uint8_t { kAlias, kFixed, kCopy, kMulK };
-  Frame frame = Frame::kAlias;  // how Q_b starts (non-leaves): Q_parent itself, C_b, a copy of Q_parent, Q_parent·K
-  bool leaf = false;            // no child: only the end point is needed
-  bool parent_fixed = false;    // R_parent ≡ I (pose-only): Q_b starts as C_b
-  bool K_identity = true;
-  bool has_offset = false;      // the pivot is p_parent + Q_parent·t (BVH placements)
-  int ndof = 0;
-  static constexpr int kMaxDofs = 8;
-  Axis axis[kMaxDofs]{};        // in the order they right-multiply Q (the plan's steps)
-  int dof[kMaxDofs]{};          // their dofs, relative to dof0
-  int dof0 = 0;                 // first dof in θ
-  int joint = 0, parent_joint = 0;
-  int slot = -1, parent_slot = -1;  // frame slots (Q of this bone, of the parent)
-  double C[9]{}, K[9]{};        // column-major
-  double offset[3]{};           // l_b·C_b⁻¹·d_b
-  double offset_K[3]{};         // K·offset (leaves without dofs)
-  double t[3]{};                // placement t_b in the parent's axes
-  double t_fixed[3]{};          // C_parent·t_b (parent_fixed)
-};
-
+// The straight-line kernel's view of a model: the joints that move (the others,
+// and the root, are placed once) and where the constant ones are.
 struct LinePlan {
+  Skeleton skeleton;              // the model the forward-kinematics pass runs on
   int dofs = 0;
   int joints = 0;
-  int slots = 0;                  // frame slots
-  std::vector<LineStep> steps;    // moving bones, parents first
-  std::vector<int> moving;        // joints whose position varies, in step order
-  std::vector<double> fixed_pos;  // joints × 3: positions of the constant joints
+  std::vector<int> moving;        // joints whose position varies, in the pass's order
+  std::vector<double> fixed_pos;  // joints × 3: positions of the constant joints (0 for the others)
 };
 
 LinePlan make_line_plan(const Skeleton& s);
