@@ -49,6 +49,7 @@
 #include "../measures/measure_checks.hpp"
 #include "posegeo/kinematics.hpp"
 #include "posegeo/pairwise.hpp"
+#include "posegeo/threads.hpp"
 
 namespace posegeo {
 namespace {
@@ -429,7 +430,7 @@ struct KnnIndex::Impl {
     std::exception_ptr error;
     if (o.progress) o.progress(0, nq);
     const int threads = static_cast<int>(
-        std::min<std::size_t>(static_cast<std::size_t>(o.threads > 0 ? o.threads : omp_get_max_threads()), tasks));
+        std::min<std::size_t>(static_cast<std::size_t>(thread_count(o.threads)), tasks));
 #pragma omp parallel num_threads(threads)
     {
       try {
