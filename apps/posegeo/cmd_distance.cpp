@@ -43,6 +43,7 @@ void run_distance(const DistanceArgs& args) {
     } else {
       d = distance(s, m, a, b, mo);
     }
+    require_finite(d, "the " + std::string(metric_name(m)) + " distance", {s.source, args.a, args.b});
     distances[std::string(metric_name(m))] = d;
   }
   Json out = {{"segments", args.segments}, {"limits", args.limits}, {"distances", distances}};

@@ -64,7 +64,7 @@ void emit(const FkArgs& a, const std::vector<std::string>& names, const std::vec
 }
 
 void run_fk(const FkArgs& a) {
-  if (!a.out.empty()) check_output_path(a.out);
+  if (!a.out.empty()) check_outputs({a.out}, {a.motion}, a.load);
   MotionLoader loader = make_loader(a.load);
   const Skeleton& s = loader.model(a.motion);
   const Motion& m = loader.motion(a.motion);
@@ -75,6 +75,7 @@ void run_fk(const FkArgs& a) {
     Eigen::VectorXd theta = m.theta.row(f).transpose();
     Eigen::VectorXd F = a.global ? forward_kinematics_global(s, theta, m.root.row(f).transpose())
                                  : forward_kinematics(s, theta);
+    require_finite(F, "the joint positions of frame " + std::to_string(f), {s.source, a.motion});
     pos.push_back(Eigen::Map<const Positions>(F.data(), s.joints(), 3));
   }
   emit(a, s.joint_names(), idx, pos);

@@ -28,7 +28,7 @@ void run_geodesic(const GeodesicArgs& args) {
   const bool bvh = ends_with(args.out, ".bvh");
   if (!bvh && !ends_with(args.out, ".amc") && !ends_with(args.out, ".amc.gz"))
     throw UsageError("--out " + args.out + ": expected a .amc, .amc.gz or .bvh path");
-  check_output_path(args.out);
+  check_outputs({args.out}, {args.a, args.b}, args.load);
   MotionLoader loader = make_loader(args.load);
   const Skeleton& s = loader.model(parse_pose_ref(args.a).file);
   if (!bvh && s.format == ModelFormat::Bvh)
@@ -40,6 +40,10 @@ void run_geodesic(const GeodesicArgs& args) {
   o.segments = args.segments;
   o.limits = args.limits;
   Geodesic g = geodesic(s, a, b, o);
+  const std::vector<std::string> inputs = {s.source, args.a, args.b};
+  require_finite(g.summary.length, "the geodesic's length", inputs);
+  require_finite(g.summary.line_length, "the straight line's length", inputs);
+  require_finite(g.curve, "the geodesic", inputs);
 
   // A playable motion: the curve's poses with the root at the origin, unrotated.
   Motion m;

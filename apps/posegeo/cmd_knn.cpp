@@ -61,7 +61,11 @@ void run_knn(const KnnArgs& args) {
   if (args.exclude_trial && args.window >= 0) throw UsageError("give --exclude-trial or --exclude-window, not both");
   const std::string f_idx = args.out + ".indices.npy", f_dist = args.out + ".distances.npy",
                     f_rows = args.out + ".rows.tsv";
-  for (const auto& f : {f_idx, f_dist, f_rows}) check_output_path(f);
+  {
+    std::vector<std::string> inputs = args.motions;
+    inputs.insert(inputs.end(), args.queries.begin(), args.queries.end());
+    check_outputs({f_idx, f_dist, f_rows}, inputs, args.load);
+  }
 
   // The database: the library's one loading path, rows numbered as `matrix` numbers them.
   const FrameSelection selection = frame_selection(args.frames);
@@ -134,6 +138,11 @@ void run_knn(const KnnArgs& args) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.finish();
 
+  {
+    std::vector<std::string> inputs = args.motions;
+    inputs.insert(inputs.begin(), s.source);
+    require_finite(r.distances, "a k-NN distance", inputs);
+  }
   const std::string tsv = db.labels_tsv();
   write_files_atomic({{f_idx, npy_bytes(r.indices)}, {f_dist, npy_bytes(r.distances)}, {f_rows, tsv}});
 

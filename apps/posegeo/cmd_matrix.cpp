@@ -6,6 +6,8 @@
 #include "common.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/io/npy.hpp"
+#include "posegeo/io/output_files.hpp"
+#include "posegeo/limits.hpp"
 #include "posegeo/io/text_file.hpp"
 #include "posegeo/pairwise.hpp"
 #include "posegeo/pose_set.hpp"
@@ -36,8 +38,10 @@ void run_matrix(const MatrixArgs& args) {
   const bool several = metrics.size() > 1;
   if (args.out.size() < 4 || args.out.compare(args.out.size() - 4, 4, ".npy") != 0)
     throw UsageError("--out " + args.out + ": expected a .npy path");
-  for (Metric m : metrics) check_output_path(out_path(args.out, m, several));
-  if (!args.labels.empty()) check_output_path(args.labels);
+  std::vector<std::string> paths;
+  for (Metric m : metrics) paths.push_back(out_path(args.out, m, several));
+  if (!args.labels.empty()) paths.push_back(args.labels);
+  check_outputs(paths, args.motions, args.load);
   const FrameSelection selection = frame_selection(args.frames);
   const int threads = resolve_threads(args.threads);
 
@@ -45,12 +49,27 @@ void run_matrix(const MatrixArgs& args) {
   const PoseSet set = load_pose_set(loader, args.motions, selection, threads);
   const Skeleton& s = *set.model;
   const std::size_t n = set.rows.size();
-  if (n == 0) throw UsageError("no frames selected (the motions hold no frames in the selection)");
+  if (n == 0) {
+    for (const std::string& f : args.motions)
+      if (loader.motion(f).frames() > 0)
+        throw UsageError("no frames selected: --frames, --fps or --stride leave none of the motions' frames");
+    throw InputError(args.motions.front(), 0,
+                     "holds no frames" + std::string(args.motions.size() > 1 ? " (nor do the other motions)" : "") +
+                         ": a matrix needs at least one");
+  }
   const std::size_t pairs = n * (n - 1) / 2;
+  // One n x n matrix in memory at a time (several metrics reuse it), streamed to its file.
+  check_memory(8.0 * static_cast<double>(n) * static_cast<double>(n),
+               "the " + std::to_string(n) + " x " + std::to_string(n) + " matrix", "");
 
   Json outs = Json::object();
   double seconds = 0;
-  for (Metric metric : metrics) {
+  OutputFiles files;  // every output published together, once all are complete
+  Eigen::MatrixXd D(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  std::vector<std::string> inputs = args.motions;
+  inputs.insert(inputs.begin(), s.source);
+  for (std::size_t k = 0; k < metrics.size(); ++k) {
+    const Metric metric = metrics[k];
     Progress progress("matrix " + std::string(metric_name(metric)), pairs);
     PairwiseOptions o;
     o.metric = metric;
@@ -59,15 +78,16 @@ void run_matrix(const MatrixArgs& args) {
     o.threads = threads;
     o.progress = [&](std::size_t done, std::size_t) { progress.update(done); };
     auto t0 = std::chrono::steady_clock::now();
-    Eigen::MatrixXd D = pairwise_distances(s, set.theta, o);
+    pairwise_distances_into(s, set.theta, D, o);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     progress.finish();
+    require_finite(D, "the " + std::string(metric_name(metric)) + " matrix", inputs);
     // D is symmetric, so its column-major storage is also its C-order layout.
-    const std::string path = out_path(args.out, metric, several);
-    write_npy(path, Eigen::Map<const RowMatrixXd>(D.data(), D.rows(), D.cols()));
-    outs[std::string(metric_name(metric))] = path;
+    write_npy(files, files.open(paths[k]), Eigen::Map<const RowMatrixXd>(D.data(), D.rows(), D.cols()));
+    outs[std::string(metric_name(metric))] = paths[k];
   }
-  if (!args.labels.empty()) write_file_atomic(args.labels, set.labels_tsv());
+  if (!args.labels.empty()) files.write(files.open(args.labels), set.labels_tsv());
+  files.publish();
 
   Json out = {{"n", n},
               {"metric", several ? args.metric : std::string(metric_name(metrics.front()))},

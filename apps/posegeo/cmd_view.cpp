@@ -57,7 +57,11 @@ void check_out(const ViewArgs& a) {
   if (a.out.size() < 5 || (a.out.compare(a.out.size() - 5, 5, ".html") != 0 && a.out.compare(a.out.size() - 4, 4, ".htm") != 0))
     throw UsageError("--out " + a.out + ": expected a .html path");
   if (!view::page_available()) throw UsageError("view: " + view::page_missing_message());
-  check_output_path(a.out);
+  std::vector<std::string> inputs = a.inputs;
+  inputs.insert(inputs.end(), a.queries.begin(), a.queries.end());
+  if (!a.knn.empty())
+    for (const char* ext : {".indices.npy", ".distances.npy", ".rows.tsv"}) inputs.push_back(a.knn + ext);
+  check_outputs({a.out}, inputs, a.load);
 }
 
 FrameSelection selection_of(const ViewArgs& a) {

@@ -2,9 +2,12 @@
 
 #include <filesystem>
 #include <iostream>
+#include <cmath>
+#include <cstring>
 #include <thread>
 
 #include "posegeo/error.hpp"
+#include "posegeo/limits.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/pose_ref.hpp"
@@ -16,9 +19,13 @@ namespace posegeo::cli {
 void add_load_options(CLI::App* cmd, LoadArgs& args, const std::string& asf_help) {
   cmd->add_option("--asf", args.asf, asf_help);
   cmd->add_option("--source-fps", args.source_fps, "Frame rate of AMC files (default 120; BVH has its own)");
+  cmd->add_option("--max-memory", args.max_memory,
+                  "Memory posegeo may take for frames, matrices and geodesic solves, e.g. 64G "
+                  "(default: $POSEGEO_MAX_MEMORY, else 3/4 of the available memory; docs/limits.md)");
 }
 
 MotionLoader make_loader(const LoadArgs& args) {
+  if (!args.max_memory.empty()) set_memory_limit(parse_size(args.max_memory));
   LoadOptions o;
   o.reference = args.asf;
   o.source_fps = args.source_fps;
@@ -71,18 +78,73 @@ void add_segments_option(CLI::App* cmd, int& segments) {
 
 }  // namespace posegeo::cli
 
+#include <signal.h>
 #include <unistd.h>
+
+#include "posegeo/io/output_files.hpp"
 
 namespace posegeo::cli {
 
-void check_output_path(const std::string& path) {
-  if (path.empty()) throw UsageError("empty output path");
-  fs::path dir = fs::path(path).parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw UsageError(path + ": folder " + dir.string() + " does not exist");
-  if (fs::is_directory(path, ec)) throw UsageError(path + ": is a folder");
-  if (::access(dir.c_str(), W_OK) != 0) throw UsageError(path + ": folder " + dir.string() + " is not writable");
+void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs,
+                   const LoadArgs& load) {
+  std::vector<std::string> files;
+  if (!load.asf.empty()) files.push_back(load.asf);
+  for (const std::string& in : inputs) {
+    std::string file = in;
+    if (in.find('@') != std::string::npos) try {
+        file = parse_pose_ref(in).file;
+        files.push_back(in);  // a file whose name holds '@' counts too
+      } catch (const std::exception&) {  // not a pose reference: the name itself counts
+      }
+    files.push_back(file);
+    // The skeleton an AMC is read with when no --asf is given is an input too.
+    if (load.asf.empty() && !is_bvh_path(file) && !is_asf_path(file))
+      if (auto asf = own_asf(file)) files.push_back(*asf);
+  }
+  posegeo::check_outputs(outputs, files);
+}
+
+namespace {
+std::string joined(const std::vector<std::string>& inputs) {
+  std::string s;
+  for (const std::string& in : inputs) {
+    if (in.empty()) continue;
+    if (!s.empty()) s += ", ";
+    if (s.size() > 200) return s + "...";
+    s += in;
+  }
+  return s;
+}
+}  // namespace
+
+void not_finite(const std::string& what, const std::vector<std::string>& inputs) {
+  throw InputError(joined(inputs), 0,
+                   what + " is not finite (NaN or infinite): the input's numbers are too large for the "
+                          "computation in double precision (e.g. a bone length or an angle near 1e308)");
+}
+
+namespace {
+extern "C" void on_signal(int sig) {
+  remove_temporary_files();
+  const char* name = sig == SIGINT ? "interrupted" : sig == SIGTERM ? "terminated" : "hung up";
+  const char pre[] = "\nposegeo: ";
+  (void)!::write(2, pre, sizeof pre - 1);
+  (void)!::write(2, name, std::strlen(name));
+  (void)!::write(2, " (no output written)\n", 21);
+  ::_exit(128 + sig);
+}
+}  // namespace
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction old {};
+    // A signal ignored by the caller (nohup, a background job) stays ignored.
+    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    ::sigaction(sig, &sa, nullptr);
+  }
 }
 
 }  // namespace posegeo::cli

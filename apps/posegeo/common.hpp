@@ -3,6 +3,7 @@
 // (MotionLoader, FrameSelection), thread counts and JSON output.
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -23,6 +24,7 @@ using Json = nlohmann::ordered_json;
 struct LoadArgs {
   std::string asf;
   std::optional<double> source_fps;
+  std::string max_memory;  // --max-memory SIZE (limits.hpp), applied by make_loader
 };
 void add_load_options(CLI::App* cmd, LoadArgs& args, const std::string& asf_help =
                       "Reference model, .asf or .bvh (default: the first motion's own)");
@@ -58,7 +60,26 @@ Json summary_json(const GeodesicSummary& s);
 void add_segments_option(CLI::App* cmd, int& segments);
 }  // namespace posegeo::cli
 namespace posegeo::cli {
-// Fails early (UsageError) when `path`'s folder does not exist or cannot be written,
-// so a long computation does not end in a write error.
-void check_output_path(const std::string& path);
+// Fails early (UsageError, exit 2), before any work, when an output cannot be
+// written or would replace an input or another output (output_files.hpp):
+// `inputs` are files or FILE@INDEX pose references, plus the --asf of `load`.
+void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs,
+                   const LoadArgs& load);
+
+// The one finite-result check of the CLI: a NaN or infinite result (a distance,
+// a position, a curve) is bad input, InputError (exit 3) naming the inputs it
+// came from, never a silent null. `what` names the result ("the position distance").
+[[noreturn]] void not_finite(const std::string& what, const std::vector<std::string>& inputs);
+inline void require_finite(double value, const std::string& what, const std::vector<std::string>& inputs) {
+  if (!std::isfinite(value)) not_finite(what, inputs);
+}
+template <class Derived>
+void require_finite(const Eigen::DenseBase<Derived>& values, const std::string& what,
+                    const std::vector<std::string>& inputs) {
+  if (!values.allFinite()) not_finite(what, inputs);
+}
+
+// SIGINT, SIGTERM, SIGHUP: every temporary output is deleted and posegeo exits at
+// once with 128 + the signal (130, 143, 129). main() installs it first.
+void install_signal_handlers();
 }  // namespace posegeo::cli

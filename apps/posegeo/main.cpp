@@ -7,9 +7,11 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "common.hpp"
 #include "posegeo/error.hpp"
 
 int main(int argc, char** argv) {
+  posegeo::cli::install_signal_handlers();  // before any temporary file exists
   CLI::App app{"posegeo: distances between human poses that respect the skeleton"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "posegeo 0.1.0");

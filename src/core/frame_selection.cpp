@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "posegeo/error.hpp"
+#include "posegeo/limits.hpp"
 
 namespace posegeo {
 namespace {
@@ -54,7 +55,7 @@ FrameSelection parse_frames(std::string_view text) {
 void set_rate(FrameSelection& sel, std::optional<double> fps, std::optional<long> stride) {
   if (fps && stride) throw UsageError("give --fps or --stride, not both");
   if (fps) {
-    if (!std::isfinite(*fps) || !(*fps > 0)) throw UsageError("--fps must be a positive, finite number");
+    check_range("--fps", *fps, kMinFrameRate, kMaxFrameRate, "Hz");
     sel.fps = *fps;
   }
   if (stride) {

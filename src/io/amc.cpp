@@ -11,6 +11,7 @@
 #include "gzip.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/io/text_file.hpp"
+#include "posegeo/limits.hpp"
 #include "text_scan.hpp"
 
 namespace posegeo {
@@ -126,6 +127,8 @@ Motion AmcParser::run(double fps) {
   seen_.assign(slots_.size(), -1);
   const SlotTable table(slots_);
   const int dofs = sk_.dofs;
+  const long max_frames =
+      static_cast<long>(std::min<double>(static_cast<double>(memory_limit()) / (2.0 * 8 * (dofs + 6)), 1e15));
   int root_dest[6];
   bool root_angle[6];
   for (std::size_t k = 0; k < sk_.root.order.size() && k < 6; ++k) {
@@ -182,12 +185,17 @@ Motion AmcParser::run(double fps) {
                std::to_string(frame_number_ + 1) + ")");
       } else {
         // Estimate the frame count from the size of the text (bounded by it).
-        const std::size_t est = text_.size() / (16 + 8 * static_cast<std::size_t>(dofs + 6)) + 16;
+        const std::size_t est = std::min<std::size_t>(
+            text_.size() / (16 + 8 * static_cast<std::size_t>(dofs + 6)) + 16, static_cast<std::size_t>(max_frames));
         theta.reserve(est * dofs);
         root.reserve(est * 6);
         numbers.reserve(est);
       }
       if (frame_index_ + 1 >= INT_MAX) fail("too many frames");
+      // Counted as they are parsed: the values twice (the vectors here, then the Motion).
+      if (frame_index_ + 1 >= max_frames)
+        check_memory(2.0 * 8 * static_cast<double>(dofs + 6) * static_cast<double>(frame_index_ + 2),
+                     "reading more than " + std::to_string(frame_index_ + 1) + " frames", name_, line_);
       header = false;
       ++frame_index_;
       frame_number_ = number;
@@ -281,7 +289,8 @@ void append_number(std::string& out, double v) {
 }  // namespace
 
 Motion parse_amc(std::string_view text, const Skeleton& skeleton, const std::string& name, double fps) {
-  return AmcParser(text, skeleton, name).run(fps);
+  std::string lf;
+  return AmcParser(scan::cr_only_to_lf(text, lf), skeleton, name).run(fps);
 }
 
 Motion read_amc(const std::string& path, const Skeleton& skeleton, double fps) {

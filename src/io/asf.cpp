@@ -273,6 +273,12 @@ void AsfParser::bone_line(std::string_view key, scan::Tokens& t) {
     no_more(t, "name");
     bone_.name = std::string(tok);
     if (bone_.name == "root") fail("a bone cannot be named 'root'");
+    // An AMC line that starts with a digit is a frame number, with '#' a comment,
+    // with ':' a keyword: such a name could be read here but not from the AMC
+    // posegeo writes for it, so it is refused where it first appears.
+    if ((tok[0] >= '0' && tok[0] <= '9') || tok[0] == '#' || tok[0] == ':')
+      fail("bone name " + scan::quote(tok) + " starts with '" + std::string(1, tok[0]) +
+           "': an AMC line starting so is a frame number, comment or keyword, not a bone");
     have_name_ = true;
     name_line_ = lines_.line();
   } else if (key == "direction") {
@@ -470,7 +476,10 @@ Skeleton AsfParser::run() {
 
 }  // namespace
 
-Skeleton parse_asf(std::string_view text, const std::string& name) { return AsfParser(text, name).run(); }
+Skeleton parse_asf(std::string_view text, const std::string& name) {
+  std::string lf;
+  return AsfParser(scan::cr_only_to_lf(text, lf), name).run();
+}
 
 Skeleton read_asf(const std::string& path) {
   const std::string text = read_file(path);

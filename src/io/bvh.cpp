@@ -12,6 +12,7 @@
 #include "gzip.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/io/text_file.hpp"
+#include "posegeo/limits.hpp"
 #include "text_scan.hpp"
 
 namespace posegeo {
@@ -238,17 +239,24 @@ void BvhParser::motion() {
     fail("expected 'Frame Time:', found " + scan::quote(std::string(tok) + " " + std::string(time)));
   const double ft = number("Frame Time");
   if (!(ft > 0)) fail("Frame Time must be positive");
+  // The one frame-rate range (limits.hpp), so that 1/ft is a rate posegeo accepts everywhere.
+  if (!(ft >= 1 / kMaxFrameRate && ft <= 1 / kMinFrameRate))
+    fail("Frame Time " + number_text(ft) + " s is not a frame rate posegeo accepts (between " +
+         number_text(1 / kMaxFrameRate) + " and " + number_text(1 / kMinFrameRate) + " s)");
   bvh_.frame_time = ft;
   ts_.skip_line();
 
   const int nc = bvh_.channels;
+  // Frames are counted as they are parsed (a header may lie): the values twice (parsed, then the matrix).
+  const double max_frames = static_cast<double>(memory_limit()) / (2.0 * 8 * std::max(nc, 1));
   const char* p = ts_.pos();
   const char* const end = ts_.end();
   long line = ts_.line() - 1;
   std::vector<double> values;
   // Reserve from the count only as far as the text could hold it.
   const std::size_t room = static_cast<std::size_t>(end - p) / 2 + 1;
-  values.reserve(std::min<std::size_t>(static_cast<std::size_t>(frames) * nc, room));
+  values.reserve(std::min({static_cast<std::size_t>(frames) * nc, room,
+                            static_cast<std::size_t>(std::min(max_frames, 1e15)) * nc}));
   long have = 0;
   while (p < end) {
     ++line;
@@ -259,6 +267,9 @@ void BvhParser::motion() {
     if (ln.empty()) continue;
     if (have == frames) fail_at(line, "more frame lines than 'Frames: " + std::to_string(frames) + "'");
     if (have == INT_MAX) fail_at(line, "too many frames");
+    if (static_cast<double>(have) + 1 > max_frames)
+      check_memory(2.0 * 8 * nc * (static_cast<double>(have) + 1),
+                   "reading more than " + std::to_string(have) + " frames", bvh_.source, line);
     scan::Tokens t(ln);
     std::string_view v;
     int k = 0;
@@ -344,7 +355,10 @@ Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> BvhMotion::positions(i
   return out;
 }
 
-BvhMotion parse_bvh(std::string_view text, const std::string& name) { return BvhParser(text, name).run(); }
+BvhMotion parse_bvh(std::string_view text, const std::string& name) {
+  std::string lf;
+  return BvhParser(scan::cr_only_to_lf(text, lf), name).run();
+}
 
 BvhMotion read_bvh(const std::string& path) {
   const std::string text = read_file(path);
@@ -539,6 +553,10 @@ std::string format_bvh(const BvhMotion& bvh) {
 }
 
 void write_bvh(const std::string& path, const BvhMotion& bvh) {
+  if (!(bvh.frame_time >= 1 / kMaxFrameRate && bvh.frame_time <= 1 / kMinFrameRate))
+    throw UsageError(path + ": Frame Time " + number_text(bvh.frame_time) +
+                     " s is outside the frame rates posegeo writes and reads (" + number_text(kMinFrameRate) +
+                     " to " + number_text(kMaxFrameRate) + " Hz)");
   std::string text = format_bvh(bvh);
   if (path.size() >= 3 && path.compare(path.size() - 3, 3, ".gz") == 0) text = gz::deflate(text);
   write_file_atomic(path, text);

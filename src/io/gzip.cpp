@@ -11,12 +11,14 @@ namespace posegeo::gz {
 
 std::string inflate(std::string_view data, const std::string& name, std::size_t max_bytes) {
   // The gzip trailer holds the inflated size (mod 2^32, last member only): a
-  // hint that saves regrowing, trusted only within deflate's 1032:1 bound.
+  // hint that saves regrowing, trusted only up to 16:1 (text motion files
+  // compress 3-8:1), so a size field that lies costs at most 16 times the file;
+  // beyond that the buffer doubles as the data really inflates.
   std::size_t hint = data.size() * 4;
   if (data.size() >= 18) {
     const auto* t = reinterpret_cast<const unsigned char*>(data.data() + data.size() - 4);
     const std::size_t isize = t[0] | t[1] << 8 | t[2] << 16 | static_cast<std::size_t>(t[3]) << 24;
-    if (isize >= data.size() && isize <= data.size() * 1032) hint = isize + 1;
+    if (isize >= data.size()) hint = std::min(isize + 1, data.size() * 16);
   }
   std::string out;
   out.resize(std::min(std::max<std::size_t>(hint, 1u << 16), max_bytes));

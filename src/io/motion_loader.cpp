@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "posegeo/error.hpp"
+#include "posegeo/limits.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/bvh.hpp"
@@ -63,10 +64,7 @@ Skeleton read_model(const std::string& path) {
 }
 
 MotionLoader::MotionLoader(LoadOptions options) : options_(std::move(options)) {
-  if (options_.source_fps && !(std::isfinite(*options_.source_fps) && *options_.source_fps > 0))
-    throw UsageError("--source-fps must be a positive, finite number");
-  if (options_.source_fps && *options_.source_fps > 1e6)
-    throw UsageError("--source-fps " + std::to_string(*options_.source_fps) + " is not a frame rate (at most 1e6 Hz)");
+  if (options_.source_fps) check_range("--source-fps", *options_.source_fps, kMinFrameRate, kMaxFrameRate, "Hz");
 }
 
 std::shared_ptr<const Skeleton> MotionLoader::shared_model(const std::string& first_motion) {

@@ -7,6 +7,7 @@
 
 #include "posegeo/error.hpp"
 #include "text_scan.hpp"
+#include "posegeo/io/output_files.hpp"
 #include "posegeo/io/text_file.hpp"
 
 namespace posegeo {
@@ -41,30 +42,46 @@ std::string_view dict_value(std::string_view dict, std::string_view key) {
 
 namespace {
 
-// A C-order .npy of any 8-byte element type (descr '<f8', '<i8').
-template <class M>
-std::string npy_of(const M& m, const char* descr) {
+// The header of a C-order .npy of 8-byte elements (descr '<f8', '<i8'): magic (6),
+// version (2), length (2), the dict, '\n', padded to a multiple of 64.
+std::string header_of(std::int64_t rows, std::int64_t cols, const char* descr) {
   std::string header = std::string("{'descr': '") + descr + "', 'fortran_order': False, 'shape': (" +
-                       std::to_string(m.rows()) + ", " + std::to_string(m.cols()) + "), }";
-  // Magic (6) + version (2) + length (2) + header + '\n' is a multiple of 64.
+                       std::to_string(rows) + ", " + std::to_string(cols) + "), }";
   const std::size_t total = (10 + header.size() + 1 + 63) / 64 * 64;
   header.append(total - 10 - header.size() - 1, ' ');
   header += '\n';
-  std::string out;
-  using T = typename M::Scalar;
-  static_assert(sizeof(T) == 8);
-  const std::size_t bytes = static_cast<std::size_t>(m.size()) * sizeof(T);
-  out.reserve(total + bytes);
-  out.append("\x93NUMPY\x01\x00", 8);
+  std::string out("\x93NUMPY\x01\x00", 8);
   const auto len = static_cast<std::uint16_t>(header.size());
   out += static_cast<char>(len & 0xff);
   out += static_cast<char>(len >> 8);
-  out += header;
-  // Little-endian host (x86-64, aarch64): the values go out as they are.
-  static_assert(std::endian::native == std::endian::little, "write_npy assumes a little-endian host");
+  return out + header;
+}
+
+// Little-endian host (x86-64, aarch64): the values go out as they are.
+static_assert(std::endian::native == std::endian::little, "write_npy assumes a little-endian host");
+
+// Streams the file into output i of `out`: the header, then the rows straight
+// from the matrix (no second copy of a large matrix in memory).
+template <class M>
+void stream_npy(OutputFiles& out, std::size_t i, const M& m, const char* descr) {
+  using T = typename M::Scalar;
+  static_assert(sizeof(T) == 8);
+  out.write(i, header_of(m.rows(), m.cols(), descr));
+  if (m.size() == 0) return;
+  if (m.outerStride() == m.cols()) {  // contiguous rows: one write
+    out.write(i, m.data(), static_cast<std::size_t>(m.size()) * sizeof(T));
+    return;
+  }
+  for (Eigen::Index r = 0; r < m.rows(); ++r)  // a Ref may have an outer stride
+    out.write(i, m.row(r).data(), static_cast<std::size_t>(m.cols()) * sizeof(T));
+}
+
+template <class M>
+std::string npy_of(const M& m, const char* descr) {
+  using T = typename M::Scalar;
+  std::string out = header_of(m.rows(), m.cols(), descr);
   const std::size_t at = out.size();
-  out.resize(at + bytes);
-  // Row by row: a Ref may have an outer stride.
+  out.resize(at + static_cast<std::size_t>(m.size()) * sizeof(T));
   for (Eigen::Index r = 0; r < m.rows(); ++r)
     if (m.cols() > 0)
       std::memcpy(out.data() + at + static_cast<std::size_t>(r * m.cols()) * sizeof(T), m.row(r).data(),
@@ -76,12 +93,26 @@ using MatrixI64 = Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Ei
 
 }  // namespace
 
+std::string npy_header(std::int64_t rows, std::int64_t cols, bool int64) {
+  return header_of(rows, cols, int64 ? "<i8" : "<f8");
+}
 std::string npy_bytes(const Eigen::Ref<const Matrix>& m) { return npy_of(m, "<f8"); }
 std::string npy_bytes(const Eigen::Ref<const MatrixI64>& m) { return npy_of(m, "<i8"); }
 
-void write_npy(const std::string& path, const Eigen::Ref<const Matrix>& m) { write_file_atomic(path, npy_bytes(m)); }
+void write_npy(OutputFiles& out, std::size_t i, const Eigen::Ref<const Matrix>& m) { stream_npy(out, i, m, "<f8"); }
+void write_npy(OutputFiles& out, std::size_t i, const Eigen::Ref<const MatrixI64>& m) {
+  stream_npy(out, i, m, "<i8");
+}
+
+void write_npy(const std::string& path, const Eigen::Ref<const Matrix>& m) {
+  OutputFiles out;
+  write_npy(out, out.open(path), m);
+  out.publish();
+}
 void write_npy(const std::string& path, const Eigen::Ref<const MatrixI64>& m) {
-  write_file_atomic(path, npy_bytes(m));
+  OutputFiles out;
+  write_npy(out, out.open(path), m);
+  out.publish();
 }
 
 namespace {

@@ -4,13 +4,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
-#include <chrono>
 #include <cstring>
 
 #include "gzip.hpp"
 #include "posegeo/error.hpp"
+#include "posegeo/io/output_files.hpp"
 
 namespace posegeo {
 namespace {
@@ -60,64 +59,14 @@ std::string read_file(const std::string& path) {
   return data;
 }
 
-namespace {
-
-// Writes `contents` to a fresh temporary beside `path`; returns its name.
-std::string write_temporary(const std::string& path, const std::string& contents) {
-  static std::atomic<unsigned long> counter{0};
-  const auto stamp = static_cast<unsigned long>(std::chrono::steady_clock::now().time_since_epoch().count());
-  // Unique among processes (pid), threads (counter) and reruns (time stamp).
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." +
-                          std::to_string(counter.fetch_add(1)) + "." + std::to_string(stamp % 1000000007ul);
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) throw InputError(path, 0, "cannot write: " + errno_text(errno));
-  auto fail = [&](int e) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw InputError(path, 0, "cannot write: " + errno_text(e));
-  };
-  std::size_t done = 0;
-  while (done < contents.size()) {
-    ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail(errno);
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::close(fd) != 0) {
-    int e = errno;
-    ::unlink(tmp.c_str());
-    throw InputError(path, 0, "cannot write: " + errno_text(e));
-  }
-  return tmp;
-}
-
-}  // namespace
-
 void write_file_atomic(const std::string& path, const std::string& contents) {
-  const std::string tmp = write_temporary(path, contents);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    int e = errno;
-    ::unlink(tmp.c_str());
-    throw InputError(path, 0, "cannot write: " + errno_text(e));
-  }
+  write_files_atomic({{path, contents}});
 }
 
 void write_files_atomic(const std::vector<std::pair<std::string, std::string>>& files) {
-  std::vector<std::string> tmps;
-  try {
-    for (const auto& [path, contents] : files) tmps.push_back(write_temporary(path, contents));
-  } catch (...) {
-    for (const std::string& t : tmps) ::unlink(t.c_str());
-    throw;
-  }
-  for (std::size_t i = 0; i < files.size(); ++i)
-    if (::rename(tmps[i].c_str(), files[i].first.c_str()) != 0) {
-      int e = errno;
-      for (std::size_t j = i; j < files.size(); ++j) ::unlink(tmps[j].c_str());
-      throw InputError(files[i].first, 0, "cannot write: " + errno_text(e));
-    }
+  OutputFiles out;
+  for (const auto& [path, contents] : files) out.write(out.open(path), contents);
+  out.publish();
 }
 
 }  // namespace posegeo

@@ -121,6 +121,14 @@ std::string number_message(Num status, std::string_view tok) {
   }
 }
 
+std::string_view cr_only_to_lf(std::string_view text, std::string& storage) {
+  if (text.find('\n') != std::string_view::npos || text.find('\r') == std::string_view::npos) return text;
+  storage.assign(text);
+  for (char& c : storage)
+    if (c == '\r') c = '\n';
+  return storage;
+}
+
 void check_text(std::string_view text, const std::string& name) {
   // One branch-free pass per block (vectorises), the exact place only on failure.
   auto bad = [](unsigned char c) { return c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\v' && c != '\f'; };

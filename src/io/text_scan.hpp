@@ -61,6 +61,11 @@ std::string number_message(Num status, std::string_view tok);
 // 'tok' in quotes, shortened to a readable length.
 std::string quote(std::string_view tok);
 
+// Line ends of old Mac files (CR only, no LF anywhere): the text with every CR
+// made an LF, in `storage`; any other text is returned as it is. Every reader
+// calls it first, so a CR-only file reads like its LF twin.
+std::string_view cr_only_to_lf(std::string_view text, std::string& storage);
+
 // Throws InputError(name, line, ...) for an empty (whitespace only) text or one
 // holding control bytes other than whitespace (binary data).
 void check_text(std::string_view text, const std::string& name);

@@ -3,7 +3,7 @@
 // moments, and the CLI's `matrix --out` killed mid-run. After any of these the
 // target holds exactly its old bytes or exactly the complete new ones; the only
 // other files allowed beside it are temporaries named PATH.tmp.PID.N.STAMP
-// (text_file.cpp), left by a process killed before its rename.
+// (output_files.cpp), left by a process killed before its rename.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -70,7 +70,7 @@ bool same_bytes(const fs::path& a, const fs::path& b) {
   return x.eof() && y.eof();
 }
 
-// The temporaries write_file_atomic makes for `target`: TARGET.tmp.PID.N.STAMP.
+// The temporaries OutputFiles makes for `target`: TARGET.tmp.PID.N.STAMP.
 bool is_temporary_of(const std::string& name, const std::string& target) {
   static const std::regex tail(R"(\.tmp\.[0-9]+\.[0-9]+\.[0-9]+)");
   return name.size() > target.size() && name.compare(0, target.size(), target) == 0 &&

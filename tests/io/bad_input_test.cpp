@@ -76,7 +76,9 @@ TEST(BadInput, EveryCaseOfExpectedTsv) {
       EXPECT_EQ(e.file(), path);
       EXPECT_EQ(e.line(), c.line) << e.what();
       EXPECT_EQ(e.message(), c.message);
-      EXPECT_EQ(std::string(e.what()), path + ":" + std::to_string(c.line) + ": " + e.message());
+      // Line 0: the fault is in the file as a whole (a gzip trailer), not on a line.
+      const std::string where = c.line == 0 ? path : path + ":" + std::to_string(c.line);
+      EXPECT_EQ(std::string(e.what()), where + ": " + e.message());
     }
   }
   EXPECT_GE(errors, 50);
@@ -100,6 +102,17 @@ TEST(BadInput, ValidOdditiesLoadWithTheRightSizes) {
   EXPECT_DOUBLE_EQ(p(10001, 1), 10001.0);
   EXPECT_EQ(read_bvh(kBad + "/zero_frames.bvh").frames(), 0);
   EXPECT_EQ(read_bvh(kBad + "/ends_mid_line.bvh").frames(), 2);
+  // CR-only line ends read like the LF twins: the same values.
+  const Skeleton cr = read_asf(kBad + "/cr_only.asf");
+  EXPECT_EQ(cr.num_bones(), mini.num_bones());
+  EXPECT_EQ(cr.dofs, mini.dofs);
+  const Motion lf_amc = read_amc(kBad + "/../mini.amc", mini), cr_amc = read_amc(kBad + "/cr_only.amc", mini);
+  ASSERT_EQ(cr_amc.frames(), 3);
+  EXPECT_EQ(cr_amc.theta, lf_amc.theta);
+  EXPECT_EQ(cr_amc.root, lf_amc.root);
+  const BvhMotion cr_bvh = read_bvh(kBad + "/cr_only.bvh"), lf_bvh = read_bvh(kBad + "/ends_mid_line.bvh");
+  EXPECT_EQ(cr_bvh.values, lf_bvh.values);
+  EXPECT_EQ(cr_bvh.num_joints(), lf_bvh.num_joints());
 }
 
 }  // namespace

@@ -37,7 +37,9 @@ TEST(FrameSelection, RatesAndStrides) {
   EXPECT_EQ(pick("", 3, 120, 120.0), (std::vector<int>{0, 1, 2}));
   // A stride that would overflow an int only keeps the first frame.
   EXPECT_EQ(pick("1:", 5, 120, {}, std::numeric_limits<long>::max()), (std::vector<int>{1}));
-  EXPECT_EQ(pick("1:", 5, 120, 5.6e-8), (std::vector<int>{1}));
+  EXPECT_EQ(pick("1:", 5, 120, 1e-3), (std::vector<int>{1}));  // the lowest rate posegeo accepts
+  // Below it (limits.hpp) is a usage error, not a silent "every frame" or a crash.
+  for (double bad : {5.6e-8, 4e-8, 1e-300, 9.99e-4, 1.1e6}) EXPECT_THROW(pick("1:", 5, 120, bad), UsageError) << bad;
 }
 
 TEST(FrameSelection, RequestsThatCannotBeMetAreUsageErrors) {

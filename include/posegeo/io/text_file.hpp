@@ -13,6 +13,7 @@ std::string read_file(const std::string& path);
 // Writes `contents` to a temporary file beside `path`, then renames it over
 // `path`: readers see the old file or the whole new one, never a part. A failure
 // leaves any existing file untouched and throws InputError naming `path`.
+// Symlinks, devices and FIFOs are handled as output_files.hpp says.
 void write_file_atomic(const std::string& path, const std::string& contents);
 
 // Several files published together: every temporary is written first, then all

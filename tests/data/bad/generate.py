@@ -12,6 +12,7 @@ relative to this folder), exit_code (3 = bad input, 0 = must load), message
 """
 import gzip
 import os
+import struct
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.dirname(HERE)
@@ -37,11 +38,11 @@ def last_line(text):
     return n if text.endswith('\n') else n + 1
 
 
-def put(name, data, kind, code, message, line, asf=''):
+def put(name, data, kind, code, message, line, asf='', raw=False):
     mode = 'wb'
     if isinstance(data, str):
         data = data.encode()
-    if name.endswith('.gz'):
+    if name.endswith('.gz') and not raw:
         data = gzip.compress(data, 9, mtime=0)
     with open(os.path.join(HERE, name), mode) as f:
         f.write(data)
@@ -98,6 +99,15 @@ t = sub(ASF, ':hierarchy\n  begin\n', ':hierarchy\n')
 put('hierarchy_no_begin.asf', t, 'asf', 3, "expected 'begin' after :hierarchy, found 'root'", line_of(t, 'root a c'))
 t = ASF[:ASF.rindex('  end')]
 put('hierarchy_no_end.asf', t, 'asf', 3, "unexpected end of file: :hierarchy has no 'end'", last_line(t))
+# Names an AMC line could not hold: a leading digit is a frame number, ':' a keyword.
+t = sub(sub(ASF, 'name b', 'name 1b'), '    a b\n', '    a 1b\n')
+put('digit_bone.asf', t, 'asf', 3, "bone name '1b' starts with '1': an AMC line starting so is a frame number, "
+    "comment or keyword, not a bone", line_of(t, 'name 1b'))
+t = sub(sub(ASF, 'name b', 'name :b'), '    a b\n', '    a :b\n')
+put('colon_bone.asf', t, 'asf', 3, "bone name ':b' starts with ':': an AMC line starting so is a frame number, "
+    "comment or keyword, not a bone", line_of(t, 'name :b'))
+# Valid: old Mac line ends (CR only) read like LF.
+put('cr_only.asf', ASF.replace('\n', '\r'), 'asf', 0, '', 0)
 # Valid: no final newline, a 10^6-character comment line, a 10,000-bone chain.
 put('ends_mid_line.asf', ASF.rstrip('\n'), 'asf', 0, '', 0)
 put('long_comment.asf.gz', '#' + 'x' * 1000000 + '\n' + ASF, 'asf', 0, '', 0)
@@ -154,6 +164,11 @@ put('bad_frame_line.amc', t, 'amc', 3, "a frame number line holds only the numbe
     line_of(t, '2 x'), A)
 t = sub(AMC, 'c 90', 'c ' + '1 ' * 500000)
 put('long_line.amc.gz', t, 'amc', 3, "'c' has 500000 values, expected 1", line_of(t, 'c 1 1'), A)
+put('cr_only.amc', AMC.replace('\n', '\r'), 'amc', 0, '', 0, A)
+# A gzip whose size field claims 4 GiB: trusted only up to 16 times the file, then refused by zlib.
+lying = gzip.compress(AMC.encode(), 9, mtime=0)
+put('lying_size.amc.gz', lying[:-4] + struct.pack('<I', 0xfffffff0), 'amc', 3,
+    'corrupt gzip data: incorrect length check', 0, A, raw=True)
 put('zero_frames.amc', ':FULLY-SPECIFIED\n:DEGREES\n', 'amc', 0, '', 0, A)
 put('ends_mid_line.amc', AMC.rstrip('\n'), 'amc', 0, '', 0, A)
 put('long_comment.amc.gz', '#' + 'y' * 1000000 + '\n' + AMC, 'amc', 0, '', 0, A)
@@ -187,6 +202,14 @@ put('truncated.bvh', cut, 'bvh', 3, 'unexpected end of file: expected a number f
 cut = BVH[:BVH.index('JOINT leg')]
 put('truncated_hierarchy.bvh', cut, 'bvh', 3, "unexpected end of file: missing '}' for 'hips' (opened at line 3)",
     last_line(cut))
+# Frame Time: within the one frame-rate range (1e-3 .. 1e6 Hz, limits.hpp).
+t = sub(BVH, 'Frame Time: 0.04', 'Frame Time: 4.9e-324')
+put('frame_time_denormal.bvh', t, 'bvh', 3,
+    "Frame Time 5e-324 s is not a frame rate posegeo accepts (between 1e-06 and 1000 s)", line_of(t, 'Frame Time'))
+t = sub(BVH, 'Frame Time: 0.04', 'Frame Time: 86400')
+put('frame_time_day.bvh', t, 'bvh', 3,
+    "Frame Time 86400 s is not a frame rate posegeo accepts (between 1e-06 and 1000 s)", line_of(t, 'Frame Time'))
+put('cr_only.bvh', BVH.replace('90 90 0.5', '90 90 0').replace('\n', '\r'), 'bvh', 0, '', 0)
 t = 'HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\n}\nMOTION\nFrames: 5\nFrame Time: 0.1\n'
 put('no_channels_frames.bvh', t, 'bvh', 3, "a BVH without channels cannot hold frames ('Frames: 5')", 7)
 put('zero_frames.bvh', BVH[:BVH.index('Frames:')] + 'Frames: 0\nFrame Time: 0.1\n', 'bvh', 0, '', 0)

@@ -1,0 +1,276 @@
+// The command line under crafted inputs and arguments (docs/limits.md): outputs
+// that are inputs or each other refused, special files written through, every
+// output published together, signals that leave no temporary, the one range
+// check of numbers, the memory limit, non-finite results, CR-only files and
+// 0-frame motions.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "run_process.hpp"
+
+namespace fs = std::filesystem;
+using posegeo::test::cli;
+using posegeo::test::quote;
+using posegeo::test::slurp;
+
+namespace {
+
+const std::string kData = POSEGEO_TEST_DATA;
+
+struct CliHardening : ::testing::Test {
+  fs::path d;
+  std::string asf = quote(kData + "/mini.asf");
+  void SetUp() override {
+    d = fs::temp_directory_path() / ("posegeo_harden_" + std::to_string(::getpid()) + "_" +
+                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(d);
+    fs::create_directories(d);
+  }
+  void TearDown() override { fs::remove_all(d); }
+  std::string p(const std::string& name) const { return (d / name).string(); }
+  static void spit(const fs::path& f, const std::string& s) { std::ofstream(f, std::ios::binary) << s; }
+  std::vector<std::string> names() const {
+    std::vector<std::string> v;
+    for (const auto& e : fs::directory_iterator(d)) v.push_back(e.path().filename().string());
+    std::sort(v.begin(), v.end());
+    return v;
+  }
+  // An AMC of `frames` frames on mini.asf (9 dofs), bone a's first angle ±(1 + f/100) degrees.
+  void write_amc(const std::string& name, int frames) {
+    std::string s = ":FULLY-SPECIFIED\n:DEGREES\n";
+    for (int f = 1; f <= frames; ++f)
+      s += std::to_string(f) + "\nroot 0 0 0 0 0 0\na " + std::to_string((f % 2 ? 1 : -1) * (1 + 0.01 * f)) +
+           " 2 3\nb 4 5\nc 6\ne 7 8 9\n";
+    spit(d / name, s);
+  }
+  std::string matrix(const std::string& motion, const std::string& rest) const {
+    return "matrix --asf " + asf + " " + quote(motion) + " --metric angle " + rest;
+  }
+};
+
+// ---------------------------------------------------------------- outputs
+
+TEST_F(CliHardening, AnOutputThatIsAnInputOrAnotherOutputIsRefused) {
+  write_amc("m.amc", 4);
+  spit(d / "D.npy", "old");
+  struct Case {
+    std::string args, message;
+  } cases[] = {
+      {matrix(p("m.amc"), "--out " + quote(p("X.npy")) + " --labels " + quote(p("X.npy"))), "same file as the output"},
+      {matrix(p("m.amc"), "--out " + quote(p("D.npy")) + " --labels " + quote((d / "." / "D.npy").string())),
+       "same file as the output"},
+      {matrix(p("m.amc"), "--out " + quote(p("D.npy")) + " --labels " + quote(p("m.amc"))), "is the input"},
+      {"geodesic --asf " + asf + " " + quote(p("m.amc@0")) + " " + quote(p("m.amc@1")) + " --out " + quote(p("m.amc")),
+       "is the input"},
+      {"fk --asf " + asf + " " + quote(p("m.amc")) + " --out " + quote(kData + "/mini.asf"), "is the input"},
+  };
+  for (const auto& c : cases) {
+    auto r = cli(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(slurp(d / "D.npy"), "old");
+  EXPECT_EQ(names(), (std::vector<std::string>{"D.npy", "m.amc"}));
+  // The skeleton found beside an AMC (no --asf) is an input too.
+  fs::copy_file(kData + "/mini.asf", d / "7.asf");
+  fs::copy_file(d / "m.amc", d / "7_01.amc");
+  auto r = cli("fk " + quote(p("7_01.amc")) + " --out " + quote(p("7.asf")));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(slurp(d / "7.asf"), slurp(kData + "/mini.asf"));
+}
+
+TEST_F(CliHardening, DevicesAreWrittenThroughAndAFailedOutputPublishesNothing) {
+  write_amc("m.amc", 4);
+  auto r = cli(matrix(p("m.amc"), "--out " + quote(p("D.npy")) + " --labels /dev/null"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  const std::string fresh = slurp(d / "D.npy");
+  EXPECT_EQ(fresh.size(), 128u + 4 * 4 * 8);
+  // --labels on a full disk: the matrix, complete, is not published either.
+  spit(d / "D.npy", "old");
+  r = cli(matrix(p("m.amc"), "--out " + quote(p("D.npy")) + " --labels /dev/full"));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.err.rfind("posegeo: /dev/full: cannot write: ", 0), 0u) << r.err;
+  EXPECT_EQ(slurp(d / "D.npy"), "old");
+  EXPECT_EQ(names(), (std::vector<std::string>{"D.npy", "m.amc"}));
+  // A symlinked output: its target is replaced, the link stays.
+  fs::create_symlink("D.npy", d / "link.npy");
+  r = cli(matrix(p("m.amc"), "--out " + quote(p("link.npy"))));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(d / "link.npy"));
+  EXPECT_EQ(slurp(d / "D.npy"), fresh);
+}
+
+// A signal while the matrix's temporary exists: the CLI is held there by
+// --labels on a FIFO nobody reads (its open blocks), so the moment is exact.
+TEST_F(CliHardening, SignalsRemoveTemporariesAndExitWith128PlusTheSignal) {
+  write_amc("m.amc", 50);
+  ASSERT_EQ(::mkfifo(p("labels.fifo").c_str(), 0600), 0);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    SCOPED_TRACE(sig);
+    spit(d / "D.npy", "old");
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      // A background shell ignores SIGINT, and posegeo keeps an inherited SIG_IGN.
+      for (int s : {SIGINT, SIGTERM, SIGHUP}) ::signal(s, SIG_DFL);
+      std::freopen("/dev/null", "w", stdout);
+      std::freopen("/dev/null", "w", stderr);
+      ::execl(POSEGEO_CLI, POSEGEO_CLI, "matrix", "--asf", (kData + "/mini.asf").c_str(), p("m.amc").c_str(),
+              "--metric", "angle", "--threads", "1", "--out", p("D.npy").c_str(), "--labels",
+              p("labels.fifo").c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // Wait for the temporary (D.npy.tmp.*) to appear: 4 files in the folder.
+    bool seen = false;
+    for (int i = 0; i < 6000 && !seen; ++i) {
+      seen = names().size() == 4;
+      if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ASSERT_TRUE(seen) << "no temporary appeared";
+    ::kill(pid, sig);
+    int status = 0;
+    pid_t done = 0;
+    for (int i = 0; i < 6000 && done == 0; ++i) {
+      done = ::waitpid(pid, &status, WNOHANG);
+      if (done == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (done == 0) {  // not stopped by the signal: do not hang the suite
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      FAIL() << "posegeo did not stop on signal " << sig;
+    }
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+    EXPECT_EQ(slurp(d / "D.npy"), "old");
+    EXPECT_EQ(names(), (std::vector<std::string>{"D.npy", "labels.fifo", "m.amc"}));
+  }
+}
+
+// ---------------------------------------------------------------- numbers
+
+TEST_F(CliHardening, EveryNumberIsRangeCheckedOnce) {
+  write_amc("m.amc", 5);
+  const std::string out = "--out " + quote(p("D.npy"));
+  struct Case {
+    std::string args, message;
+  } cases[] = {
+      {matrix(p("m.amc"), "--fps 5.6e-08 --frames 1: " + out), "--fps 5.6e-08: must be between 0.001 and 1e+06"},
+      {matrix(p("m.amc"), "--fps nan " + out), "--fps nan: must be between"},
+      {matrix(p("m.amc"), "--fps 1e-300 " + out), "--fps 1e-300: must be between"},
+      {matrix(p("m.amc"), "--source-fps inf " + out), "--source-fps inf: must be between"},
+      {matrix(p("m.amc"), "--source-fps 4.9e-324 " + out), "--source-fps 5e-324: must be between"},
+      {matrix(p("m.amc"), "--max-memory lots " + out), "--max-memory 'lots': expected a size"},
+      {matrix(p("m.amc"), "--max-memory 0 " + out), "--max-memory '0': expected a size"},
+      {"geodesic --asf " + asf + " --source-fps inf " + quote(p("m.amc@0")) + " " + quote(p("m.amc@1")) +
+           " --out " + quote(p("g.bvh")),
+       "--source-fps inf: must be between"},
+  };
+  for (const auto& c : cases) {
+    auto r = cli(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
+  }
+  auto r = cli("matrix --asf " + asf + " " + quote(p("m.amc")) + " --metric angle --max-memory 1k " + out);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(names(), (std::vector<std::string>{"m.amc"}));
+  // A stride past the end keeps the first frame (no int overflow).
+  r = cli(matrix(p("m.amc"), "--stride 2147483647 --frames 1: --json " + out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["n"], 1);
+}
+
+TEST_F(CliHardening, TheMemoryLimitIsNamedWithHowToRaiseIt) {
+  write_amc("m.amc", 100);  // frames: 100 * 15 values * 16 bytes = 24,000; matrix: 80,000 bytes
+  const std::string out = "--out " + quote(p("D.npy"));
+  auto r = cli(matrix(p("m.amc"), "--max-memory 50000 " + out));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("the 100 x 100 matrix needs 78.1 KiB, more than posegeo's memory limit of 48.8 KiB"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--max-memory SIZE or POSEGEO_MAX_MEMORY"), std::string::npos) << r.err;
+  // The frames themselves, limited by the environment.
+  r = posegeo::test::run("POSEGEO_MAX_MEMORY=20000 " + quote(POSEGEO_CLI) + " " + matrix(p("m.amc"), out));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.err.rfind("posegeo: " + p("m.amc") + ":", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("more than posegeo's memory limit of 19.5 KiB"), std::string::npos) << r.err;
+  // The option wins over the environment.
+  r = posegeo::test::run("POSEGEO_MAX_MEMORY=20000 " + quote(POSEGEO_CLI) + " " +
+                         matrix(p("m.amc"), "--max-memory 1M " + out));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(fs::file_size(d / "D.npy"), 128u + 100 * 100 * 8);
+}
+
+// ---------------------------------------------------------------- results
+
+TEST_F(CliHardening, NonFiniteResultsAreErrorsNamingTheInput) {
+  // Angles ±1e308 degrees: finite, but their difference's square overflows.
+  spit(d / "huge.amc", ":FULLY-SPECIFIED\n:DEGREES\n1\nroot 0 0 0 0 0 0\na 1e308 2 3\nb 4 5\nc 6\ne 7 8 9\n"
+                       "2\nroot 0 0 0 0 0 0\na -1e308 2 3\nb 4 5\nc 6\ne 7 8 9\n");
+  auto r = cli(matrix(p("huge.amc"), "--out " + quote(p("D.npy"))));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find(p("huge.amc")), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is not finite"), std::string::npos) << r.err;
+  EXPECT_EQ(names(), (std::vector<std::string>{"huge.amc"}));
+  r = cli("distance --asf " + asf + " " + quote(p("huge.amc@0")) + " " + quote(p("huge.amc@1")) +
+          " --metric angle --json");
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("the angle distance is not finite"), std::string::npos) << r.err;
+  // A bone of length 1e308: positions overflow.
+  std::string long_bone = slurp(kData + "/mini.asf");
+  long_bone.replace(long_bone.find("length 3"), 8, "length 1.7e308");
+  long_bone.replace(long_bone.find("length 2"), 8, "length 1.7e308");
+  spit(d / "long.asf", long_bone);
+  write_amc("m.amc", 2);
+  r = cli("distance --asf " + quote(p("long.asf")) + " " + quote(p("m.amc@0")) + " " + quote(p("m.amc@1")) +
+          " --metric position --json");
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find(p("long.asf")), std::string::npos) << r.err;
+}
+
+// ---------------------------------------------------------------- files
+
+TEST_F(CliHardening, CrOnlyFilesReadLikeTheirLfTwins) {
+  auto lf = cli("info --asf " + asf + " " + quote(kData + "/mini.amc") + " --json");
+  auto cr = cli("info --asf " + quote(kData + "/bad/cr_only.asf") + " " + quote(kData + "/bad/cr_only.amc") +
+                " --json");
+  ASSERT_EQ(cr.exit_code, 0) << cr.err;
+  const auto a = nlohmann::json::parse(lf.out), b = nlohmann::json::parse(cr.out);
+  EXPECT_EQ(b["motion"]["frames"], 3);
+  EXPECT_EQ(a["motion"], b["motion"]);
+  EXPECT_EQ(a["skeleton"], b["skeleton"]);
+}
+
+TEST_F(CliHardening, AZeroFrameMotionSaysSoNotFrames) {
+  const std::string zero = kData + "/bad/zero_frames.amc";
+  auto r = cli(matrix(zero, "--out " + quote(p("D.npy"))));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.err, "posegeo: " + zero + ": holds no frames: a matrix needs at least one\n");
+  write_amc("m.amc", 3);
+  r = cli(matrix(p("m.amc"), "--frames 1:1 --out " + quote(p("D.npy"))));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("no frames selected: --frames, --fps or --stride"), std::string::npos) << r.err;
+  EXPECT_EQ(names(), (std::vector<std::string>{"m.amc"}));
+}
+
+TEST_F(CliHardening, WhatPosegeoWritesItReadsBack) {
+  write_amc("m.amc", 2);
+  // The highest frame rate: its Frame Time (1e-6 s) is one posegeo reads.
+  auto r = cli("geodesic --asf " + asf + " --source-fps 1000000 --segments 2 " + quote(p("m.amc@0")) + " " +
+               quote(p("m.amc@1")) + " --out " + quote(p("g.bvh")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = cli("info " + quote(p("g.bvh")) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(r.out)["motion"]["fps"].get<double>(), 1e6);
+}
+
+}  // namespace
