@@ -18,7 +18,39 @@ namespace py = pybind11;
 
 // float64, C order: an array that already is one passes through untouched;
 // anything else (lists, float32, Fortran order, strided slices) is converted once.
+// Complex input is refused (TypeError), not cast with a ComplexWarning that drops
+// the imaginary part: see the caster below.
 using CArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// TypeError for a complex number or an array (or numpy scalar) of complex dtype.
+inline void refuse_complex(py::handle src) {
+  bool complex = PyComplex_Check(src.ptr());
+  if (!complex && py::hasattr(src, "dtype")) complex = py::str(src.attr("dtype").attr("kind")).cast<std::string>() == "c";
+  if (complex)
+    throw py::type_error("expected real (float) values, got complex ones: posegeo does not drop imaginary parts; "
+                         "pass .real explicitly if that is what you mean");
+}
+
+}  // namespace posegeo::python
+
+namespace pybind11::detail {
+// pybind11's caster of array_t (numpy.h), with refuse_complex first: every CArray
+// argument of the bindings refuses complex values in this one place.
+template <>
+struct pyobject_caster<posegeo::python::CArray> {
+  using type = posegeo::python::CArray;
+  bool load(handle src, bool convert) {
+    if (!convert && !type::check_(src)) return false;
+    posegeo::python::refuse_complex(src);
+    value = type::ensure(src);
+    return static_cast<bool>(value);
+  }
+  static handle cast(const handle& src, return_value_policy /*policy*/, handle /*parent*/) { return src.inc_ref(); }
+  PYBIND11_TYPE_CASTER(type, handle_type_name<type>::name);
+};
+}  // namespace pybind11::detail
+
+namespace posegeo::python {
 
 using ConstRowMap = Eigen::Map<const RowMatrixXd>;
 using ConstVecMap = Eigen::Map<const Eigen::VectorXd>;

@@ -100,9 +100,12 @@ py::tuple geodesic_of(const Skeleton& s, const CArray& a, const CArray& b, int s
   return py::make_tuple(copy_rows(g.curve), r);
 }
 
-// Options of the matrix functions; a Python progress callback is called with the
-// GIL taken, and its exception (or a Ctrl-C) is raised once the matrix is done.
+// Options of the matrix functions. Between tiles (at most every 0.1 s, from the
+// calling thread) pending signals are handled and the Python progress callback,
+// if any, is called with the GIL taken; a Ctrl-C or the callback's exception
+// stops the library's loop at once (Stop) and is raised when it has returned.
 struct MatrixCall {
+  struct Stop {};
   PairwiseOptions options;
   std::optional<py::function> callback;  // owned here, touched only with the GIL
   std::exception_ptr error;
@@ -116,23 +119,34 @@ struct MatrixCall {
     options.segments = segments;
     options.limits = limits;
     options.threads = threads;
-    if (callback) {
-      // Copies of this std::function (inside the library) hold only `this`.
-      options.progress = [this](std::size_t done, std::size_t total) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (error) return;
+    // Copies of this std::function (inside the library) hold only `this`.
+    options.progress = [this](std::size_t done, std::size_t total) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) {
         py::gil_scoped_acquire gil;
         try {
           if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-          (*callback)(done, total);
+          if (callback) (*callback)(done, total);
         } catch (...) {
           error = std::current_exception();
         }
-      };
-    }
+      }
+      if (error) throw Stop{};  // (the GIL is released again here)
+    };
   }
-  void rethrow() {
+  // Runs the library's matrix function without the GIL; raises what stopped it.
+  template <class F>
+  Eigen::MatrixXd run(F&& compute) {
+    Eigen::MatrixXd D;
+    {
+      py::gil_scoped_release release;
+      try {
+        D = compute();
+      } catch (const Stop&) {
+      }
+    }
     if (error) std::rethrow_exception(error);
+    return D;
   }
 };
 
@@ -140,13 +154,7 @@ py::array pairwise_of(const Skeleton& s, const CArray& thetas, const std::string
                       bool limits, int threads, std::optional<py::function> progress) {
   MatrixCall call(metric, segments, limits, threads, std::move(progress));
   auto T = as_poses(thetas, s, "thetas");
-  Eigen::MatrixXd D;
-  {
-    py::gil_scoped_release release;
-    D = pairwise_distances(s, T, call.options);
-  }
-  call.rethrow();
-  return symmetric_to_numpy(std::move(D));
+  return symmetric_to_numpy(call.run([&] { return pairwise_distances(s, T, call.options); }));
 }
 
 py::array cross_of(const Skeleton& s, const CArray& a, const CArray& b, const std::string& metric, int segments,
@@ -154,13 +162,7 @@ py::array cross_of(const Skeleton& s, const CArray& a, const CArray& b, const st
   MatrixCall call(metric, segments, limits, threads, std::move(progress));
   auto A = as_poses(a, s, "a");
   auto B = as_poses(b, s, "b");
-  Eigen::MatrixXd D;
-  {
-    py::gil_scoped_release release;
-    D = cross_distances(s, A, B, call.options);
-  }
-  call.rethrow();
-  return owned_array(std::move(D));
+  return owned_array(call.run([&] { return cross_distances(s, A, B, call.options); }));
 }
 
 }  // namespace
@@ -246,7 +248,8 @@ and the CLI's) or 'ceres' (the reference).)doc");
 The symmetric n × n matrix (zero diagonal, C order) of `metric` between the rows
 of `thetas` (n × dofs): the same numbers as ``posegeo matrix``, bit for bit, for
 any thread count. `threads` = 0 uses all cores; the GIL is released.
-`progress(done, total)`, if given, is called now and then.)doc");
+`progress(done, total)`, if given, is called now and then; an exception it raises, or
+Ctrl-C, stops the computation at the next tile (at most every 0.1 s), not at its end.)doc");
 
   m.def("cross", &cross_of, py::arg("skeleton"), py::arg("a"), py::arg("b"), py::arg("metric") = "geodesic-approx",
         py::arg("segments") = 10, py::arg("limits") = false, py::arg("threads") = 0,

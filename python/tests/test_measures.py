@@ -1,6 +1,9 @@
 """Measures, geodesics and distance matrices against numpy and the command line."""
 
+import os
+import signal
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -154,6 +157,58 @@ def test_pairwise_progress(two_bone, rng):
     if seen:  # the library reports progress at all for this size
         with pytest.raises(RuntimeError, match="stop"):
             posegeo.pairwise(two_bone, T, progress=boom)
+
+
+# 3000 poses under the exact geodesic: 4.5 million solves, hours of work. These
+# tests end only because the computation stops at the next tile (a hang, caught
+# by ctest's timeout, is the failure).
+def _endless(two_bone):
+    return np.random.default_rng(7).uniform(-1, 1, (3000, two_bone.dofs))
+
+
+def test_pairwise_stops_when_the_progress_callback_raises(two_bone):
+    calls = []
+
+    def boom(done, total):
+        calls.append(done)
+        raise RuntimeError("stop")
+
+    with pytest.raises(RuntimeError, match="stop"):
+        posegeo.pairwise(two_bone, _endless(two_bone), metric="geodesic", threads=1, progress=boom)
+    assert calls == [0]  # the first report raised; the loop was never resumed
+
+
+@pytest.mark.parametrize("with_callback", [False, True])
+def test_pairwise_stops_on_ctrl_c(two_bone, with_callback):
+    def interrupt():
+        time.sleep(0.3)  # (the call has begun: it lasts hours unless stopped)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    # (A background shell starts Python with SIGINT ignored.)
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        threading.Thread(target=interrupt, daemon=True).start()
+        progress = (lambda done, total: None) if with_callback else None
+        with pytest.raises(KeyboardInterrupt):
+            posegeo.pairwise(two_bone, _endless(two_bone), metric="geodesic", threads=1, progress=progress)
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
+def test_complex_input_is_refused(two_bone):
+    a = np.zeros(two_bone.dofs, complex)
+    a[0] = 0.5 + 1j
+    for call in (lambda: posegeo.distance(two_bone, a, a.real),
+                 lambda: posegeo.pairwise(two_bone, np.stack([a, a])),
+                 lambda: two_bone.fk(a),
+                 lambda: two_bone.fk(a.real, root=np.zeros(6, complex))):
+        with pytest.raises(TypeError, match="complex"):
+            call()
+    # Real values of any dtype still convert; a complex dtype is refused even when its
+    # imaginary parts are 0 (the caller means something else by it).
+    assert posegeo.distance(two_bone, np.zeros(two_bone.dofs, np.float32), np.zeros(two_bone.dofs, int)) == 0
+    with pytest.raises(TypeError, match="complex"):
+        posegeo.distance(two_bone, a.real.astype(complex), a.real)
 
 
 def test_pairwise_from_threads(run16):
