@@ -10,6 +10,7 @@
 #include "measure_checks.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/kinematics.hpp"
+#include "posegeo/limits.hpp"
 
 namespace posegeo {
 namespace {
@@ -141,6 +142,13 @@ Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a_
     lower = lower.cwiseMin(g.curve.colwise().minCoeff().transpose());
     upper = upper.cwiseMax(g.curve.colwise().maxCoeff().transpose());
   }
+  // The solvers' memory, bounded above (limits.hpp): the Jacobians of every pose
+  // (3·joints × dofs each) and five dofs × dofs blocks per interior pose (one
+  // chain holding every dof; the root splits real skeletons into smaller ones).
+  const double d = s.dofs, m = 3.0 * s.joints();
+  check_memory(8.0 * ((N + 1) * m * d + 5.0 * (N - 1) * d * d),
+               "the geodesic of " + std::to_string(N) + " segments on " + std::to_string(s.dofs) + " dofs",
+               s.source);
   Eigen::VectorXd F0 = forward_kinematics(s, a), FN = forward_kinematics(s, b);
   detail::GeodesicProblem problem{s,       g.curve, F0, FN, options.limits ? &lower : nullptr,
                                   options.limits ? &upper : nullptr, options};

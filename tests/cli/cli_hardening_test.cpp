@@ -209,6 +209,30 @@ TEST_F(CliHardening, TheMemoryLimitIsNamedWithHowToRaiseIt) {
   EXPECT_EQ(fs::file_size(d / "D.npy"), 128u + 100 * 100 * 8);
 }
 
+TEST_F(CliHardening, AGeodesicTooLargeForTheMemoryLimitIsRefusedBeforeTheSolve) {
+  // A BVH chain of 300 joints with 3 rotations each: 900 dofs, 302 joints (End Site).
+  std::string t = "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n";
+  for (int i = 0; i < 300; ++i) t += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n";
+  t += "End Site\n{\nOFFSET 0 1 0\n}\n";
+  for (int i = 0; i <= 300; ++i) t += "}\n";
+  t += "MOTION\nFrames: 2\nFrame Time: 0.01\n";
+  for (int f = 0; f < 2; ++f) {
+    t += "0 0 0";
+    for (int k = 0; k < 900; ++k) t += f == 0 ? " 0" : " 1";
+    t += "\n";
+  }
+  spit(d / "chain.bvh", t);
+  // 8 bytes x ((10 + 1) x 906 x 900 + 5 x 9 x 900^2) = 346.5 MiB.
+  auto r = cli("distance " + quote(p("chain.bvh@0")) + " " + quote(p("chain.bvh@1")) +
+               " --metric geodesic --max-memory 100M --json");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.err, "posegeo: " + p("chain.bvh") +
+                       ": the geodesic of 10 segments on 900 dofs needs 347 MiB, more than posegeo's memory limit of "
+                       "100 MiB (3/4 of the available memory by default; raise it with --max-memory SIZE or "
+                       "POSEGEO_MAX_MEMORY=SIZE, e.g. 64G)\n");
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
 // ---------------------------------------------------------------- results
 
 TEST_F(CliHardening, NonFiniteResultsAreErrorsNamingTheInput) {
