@@ -2,6 +2,7 @@
 #include <chrono>
 #include <iostream>
 
+#include "cluster.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 #include "posegeo/error.hpp"
@@ -58,14 +59,16 @@ void run_matrix(const MatrixArgs& args) {
                          ": a matrix needs at least one");
   }
   const std::size_t pairs = n * (n - 1) / 2;
-  // One n x n matrix in memory at a time (several metrics reuse it), streamed to its file.
-  check_memory(8.0 * static_cast<double>(n) * static_cast<double>(n),
-               "the " + std::to_string(n) + " x " + std::to_string(n) + " matrix", "");
+  // One process: one n x n matrix in memory at a time (several metrics reuse it),
+  // streamed to its file. (Under mpirun each rank holds only its blocks.)
+  if (!in_job())
+    check_memory(8.0 * static_cast<double>(n) * static_cast<double>(n),
+                 "the " + std::to_string(n) + " x " + std::to_string(n) + " matrix", "");
 
   Json outs = Json::object();
   double seconds = 0;
-  OutputFiles files;  // every output published together, once all are complete
-  Eigen::MatrixXd D(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  OutputFiles files;  // every output of this process published together, once all are complete
+  Eigen::MatrixXd D;  // the one n x n buffer (single process)
   std::vector<std::string> inputs = args.motions;
   inputs.insert(inputs.begin(), s.source);
   for (std::size_t k = 0; k < metrics.size(); ++k) {
@@ -77,16 +80,22 @@ void run_matrix(const MatrixArgs& args) {
     o.limits = args.limits;
     o.threads = threads;
     o.progress = [&](std::size_t done, std::size_t) { progress.update(done); };
-    auto t0 = std::chrono::steady_clock::now();
-    pairwise_distances_into(s, set.theta, D, o);
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    progress.finish();
-    require_finite(D, "the " + std::string(metric_name(metric)) + " matrix", inputs);
-    // D is symmetric, so its column-major storage is also its C-order layout.
-    write_npy(files, files.open(paths[k]), Eigen::Map<const RowMatrixXd>(D.data(), D.rows(), D.cols()));
+    if (in_job()) {  // under mpirun: every rank its blocks, one .npy written with MPI-IO (cluster.hpp)
+      seconds += job_pairwise_npy(s, set.theta, o, paths[k]);
+      progress.finish();
+    } else {
+      if (D.size() == 0) D.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+      auto t0 = std::chrono::steady_clock::now();
+      pairwise_distances_into(s, set.theta, D, o);
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      progress.finish();
+      require_finite(D, "the " + std::string(metric_name(metric)) + " matrix", inputs);
+      // D is symmetric, so its column-major storage is also its C-order layout.
+      write_npy(files, files.open(paths[k]), Eigen::Map<const RowMatrixXd>(D.data(), D.rows(), D.cols()));
+    }
     outs[std::string(metric_name(metric))] = paths[k];
   }
-  if (!args.labels.empty()) files.write(files.open(args.labels), set.labels_tsv());
+  if (!args.labels.empty() && writes_outputs()) files.write(files.open(args.labels), set.labels_tsv());
   files.publish();
 
   Json out = {{"n", n},
@@ -96,6 +105,7 @@ void run_matrix(const MatrixArgs& args) {
               {"seconds", seconds},
               {"pairs_per_second", seconds > 0 ? static_cast<double>(pairs * metrics.size()) / seconds : 0.0},
               {"threads", threads},
+              {"ranks", ranks()},
               {"out", several ? Json(outs) : Json(args.out)}};
   if (!args.labels.empty()) out["labels"] = args.labels;
   if (args.json) {
@@ -125,7 +135,7 @@ void add_matrix(CLI::App& app) {
   cmd->add_flag("--limits", a->limits, "Geodesic inside the ASF joint limits");
   add_threads_option(cmd, a->threads);
   cmd->add_flag("--json", a->json, "Print one JSON object");
-  cmd->callback([a] { run_matrix(*a); });
+  cmd->callback([a] { as_job([&] { run_matrix(*a); }); });
 }
 
 }  // namespace posegeo::cli
