@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <iostream>
 #include <cmath>
-#include <cstring>
 #include <thread>
 
 #include "posegeo/error.hpp"
@@ -124,13 +123,10 @@ void not_finite(const std::string& what, const std::vector<std::string>& inputs)
 }
 
 namespace {
+// Silent, as a process killed by the signal would be (under mpirun the job's
+// SIGTERM reaches ranks that have already printed the job's one message).
 extern "C" void on_signal(int sig) {
   remove_temporary_files();
-  const char* name = sig == SIGINT ? "interrupted" : sig == SIGTERM ? "terminated" : "hung up";
-  const char pre[] = "\nposegeo: ";
-  (void)!::write(2, pre, sizeof pre - 1);
-  (void)!::write(2, name, std::strlen(name));
-  (void)!::write(2, " (no output written)\n", 21);
   ::_exit(128 + sig);
 }
 }  // namespace

@@ -10,6 +10,12 @@
 #include "common.hpp"
 #include "posegeo/error.hpp"
 
+namespace {
+// One write per message: std::cerr writes each << at once, and under mpirun
+// another process's banner could otherwise land inside the line.
+void error_line(const std::string& text) { std::cerr << ("posegeo: " + text + "\n") << std::flush; }
+}  // namespace
+
 int main(int argc, char** argv) {
   posegeo::cli::install_signal_handlers();  // before any temporary file exists
   CLI::App app{"posegeo: distances between human poses that respect the skeleton"};
@@ -37,16 +43,16 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;
   } catch (const posegeo::InputError& e) {
-    std::cerr << "posegeo: " << e.what() << '\n';
+    error_line(e.what());
     return 3;
   } catch (const std::invalid_argument& e) {  // UsageError and the library's argument checks
-    std::cerr << "posegeo: " << e.what() << '\n';
+    error_line(e.what());
     return 2;
   } catch (const std::bad_alloc&) {
     std::cerr << "posegeo: out of memory\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "posegeo: internal error: " << e.what() << '\n';
+    error_line(std::string("internal error: ") + e.what());
     return 1;
   }
 }
