@@ -69,7 +69,10 @@ void add_distance(CLI::App& app) {
   cmd->add_option("pose_a", a->a, "First pose, FILE@INDEX (0-based; negative from the end)")->required();
   cmd->add_option("pose_b", a->b, "Second pose, FILE@INDEX")->required();
   cmd->add_option("--metric", a->metrics,
-                  "Comma list of angle,position,spheres,geodesic-approx,geodesic or all (default)");
+                  "Comma list of angle,position,spheres,geodesic-approx,geodesic or all (default). All "
+                  "but geodesic take microseconds; the default includes the exact geodesic, a solve that "
+                  "grows with dofs^2 x segments (milliseconds for CMU, minutes for 900 dofs; memory-checked, "
+                  "docs/limits.md)");
   add_segments_option(cmd, a->segments);
   cmd->add_flag("--limits", a->limits, "Keep the geodesic inside the ASF joint limits");
   cmd->add_flag("--json", a->json, "Print one JSON object");
