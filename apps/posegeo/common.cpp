@@ -108,8 +108,8 @@ std::string joined(const std::vector<std::string>& inputs) {
   std::string s;
   for (const std::string& in : inputs) {
     if (in.empty()) continue;
+    if (s.size() > 200) return s + ", ...";
     if (!s.empty()) s += ", ";
-    if (s.size() > 200) return s + "...";
     s += in;
   }
   return s;
