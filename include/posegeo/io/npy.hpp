@@ -4,12 +4,20 @@
 #include <cstdint>
 #include <string>
 
+#include "posegeo/io/output_files.hpp"
+
 namespace posegeo {
 
 // Writes whole or not at all (temporary file, then rename). Throws InputError on I/O failure.
 void write_npy(const std::string& path, const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& m);
 // int64 ('<i8'), e.g. neighbour indices.
 void write_npy(const std::string& path,
+               const Eigen::Ref<const Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& m);
+// Streams a .npy into output i of `out` (output_files.hpp): header, then the rows
+// straight from the matrix, so a large matrix is never held twice in memory.
+void write_npy(OutputFiles& out, std::size_t i,
+               const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& m);
+void write_npy(OutputFiles& out, std::size_t i,
                const Eigen::Ref<const Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& m);
 // The bytes of those files, for publishing several files together (write_files_atomic).
 std::string npy_bytes(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& m);
