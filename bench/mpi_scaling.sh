@@ -11,7 +11,9 @@ cli="$PWD/build/posegeo"
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-mpi=(mpirun --bind-to core --oversubscribe)
+# -np 1 with 2 threads must not be bound to one core (mpirun's default for -np ≤ 2
+# is --bind-to core: both threads would share it); -np 2 with 1 thread each is.
+mpi=(mpirun --oversubscribe)
 s16=("$data"/subjects/16/16_*.amc.gz)
 all=("$data"/subjects/*/*.amc.gz)
 jobs=(
@@ -26,8 +28,8 @@ for j in "${jobs[@]}"; do
   [[ $name == knn* ]] && files=(.indices.npy .distances.npy)
   for r in $(seq "$reps"); do
     a=$(t "$cli" $args --threads 2 --out "$out/one$sfx")
-    b=$(t "${mpi[@]}" -np 1 "$cli" $args --threads 2 --out "$out/np1$sfx")
-    c=$(t "${mpi[@]}" -np 2 "$cli" $args --threads 1 --out "$out/np2$sfx")
+    b=$(t "${mpi[@]}" -np 1 --bind-to none "$cli" $args --threads 2 --out "$out/np1$sfx")
+    c=$(t "${mpi[@]}" -np 2 --bind-to core "$cli" $args --threads 1 --out "$out/np2$sfx")
     same=identical
     for f in "${files[@]}"; do
       cmp -s "$out/one$sfx$f" "$out/np1$sfx$f" && cmp -s "$out/one$sfx$f" "$out/np2$sfx$f" || same=DIFFERENT
