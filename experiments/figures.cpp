@@ -28,7 +28,8 @@ std::string tail(const std::string& path, std::size_t max_chars) {
   std::stringstream ss;
   ss << in.rdbuf();
   std::string s = ss.str();
-  if (s.size() > max_chars) s = "..." + s.substr(s.size() - max_chars);
+  // erase + insert, not "..." + substr: GCC 12 warns (-Warray-bounds) on the latter.
+  if (s.size() > max_chars) s.erase(0, s.size() - max_chars).insert(0, "...");
   while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
   return s;
 }
