@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "run_process.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 using posegeo::test::cli;
@@ -26,24 +27,8 @@ namespace {
 
 const std::string kData = POSEGEO_TEST_DATA;
 
-struct CliHardening : ::testing::Test {
-  fs::path d;
+struct CliHardening : posegeo::test::ScratchDirTest {
   std::string asf = quote(kData + "/mini.asf");
-  void SetUp() override {
-    d = fs::temp_directory_path() / ("posegeo_harden_" + std::to_string(::getpid()) + "_" +
-                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(d);
-    fs::create_directories(d);
-  }
-  void TearDown() override { fs::remove_all(d); }
-  std::string p(const std::string& name) const { return (d / name).string(); }
-  static void spit(const fs::path& f, const std::string& s) { std::ofstream(f, std::ios::binary) << s; }
-  std::vector<std::string> names() const {
-    std::vector<std::string> v;
-    for (const auto& e : fs::directory_iterator(d)) v.push_back(e.path().filename().string());
-    std::sort(v.begin(), v.end());
-    return v;
-  }
   // An AMC of `frames` frames on mini.asf (9 dofs), bone a's first angle ±(1 + f/100) degrees.
   void write_amc(const std::string& name, int frames) {
     std::string s = ":FULLY-SPECIFIED\n:DEGREES\n";

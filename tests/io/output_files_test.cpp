@@ -16,37 +16,17 @@
 #include "posegeo/io/npy.hpp"
 #include "posegeo/io/output_files.hpp"
 #include "posegeo/io/text_file.hpp"
+#include "run_process.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 
 namespace posegeo {
 namespace {
 
-struct OutputFilesTest : ::testing::Test {
-  fs::path d;
-  void SetUp() override {
-    d = fs::path(::testing::TempDir()) / ("output_files_" + std::to_string(::getpid()) + "_" +
-                                          ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(d);
-    fs::create_directories(d);
-  }
-  void TearDown() override { fs::remove_all(d); }
-  std::string p(const std::string& name) const { return (d / name).string(); }
-  static std::string slurp(const fs::path& f) {
-    std::ifstream in(f, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-  static void spit(const fs::path& f, const std::string& s) { std::ofstream(f, std::ios::binary) << s; }
-  // The names in the folder (a leftover temporary shows here).
-  std::vector<std::string> names() const {
-    std::vector<std::string> v;
-    for (const auto& e : fs::directory_iterator(d)) v.push_back(e.path().filename().string());
-    std::sort(v.begin(), v.end());
-    return v;
-  }
-};
+using test::slurp;
+
+struct OutputFilesTest : test::ScratchDirTest {};
 
 TEST_F(OutputFilesTest, AnOutputThatIsAnInputIsRefusedWhateverItsSpelling) {
   spit(p("in.amc"), "input");
