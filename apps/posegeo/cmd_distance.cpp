@@ -17,6 +17,7 @@ struct DistanceArgs {
   LoadArgs load;
   std::string a, b, metrics = "all";
   int segments = 10;
+  double max_seconds = 0;
   bool limits = false, json = false;
 };
 
@@ -29,6 +30,7 @@ void run_distance(const DistanceArgs& args) {
   MeasureOptions mo;
   mo.segments = args.segments;
   mo.limits = args.limits;
+  mo.geodesic.max_seconds = args.max_seconds;
   // The pair in the direction every measure takes it (a matrix entry's bits).
   const bool forward = evaluated_from_first(a, b);
 
@@ -75,6 +77,7 @@ void add_distance(CLI::App& app) {
                   "docs/limits.md)");
   add_segments_option(cmd, a->segments);
   cmd->add_flag("--limits", a->limits, "Keep the geodesic inside the ASF joint limits");
+  add_max_seconds_option(cmd, a->max_seconds);
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->callback([a] { run_distance(*a); });
 }

@@ -17,6 +17,7 @@ struct GeodesicArgs {
   LoadArgs load;
   std::string a, b, out;
   int segments = 10;
+  double max_seconds = 0;
   bool limits = false, line = false, json = false;
 };
 
@@ -39,6 +40,7 @@ void run_geodesic(const GeodesicArgs& args) {
   GeodesicOptions o;
   o.segments = args.segments;
   o.limits = args.limits;
+  o.max_seconds = args.max_seconds;
   Geodesic g = geodesic(s, a, b, o);
   const std::vector<std::string> inputs = {s.source, args.a, args.b};
   require_finite(g.summary.length, "the geodesic's length", inputs);
@@ -82,6 +84,7 @@ void add_geodesic(CLI::App& app) {
   add_segments_option(cmd, a->segments);
   cmd->add_option("--out", a->out, "Output motion: .amc, .amc.gz or .bvh")->required();
   cmd->add_flag("--limits", a->limits, "Keep the geodesic inside the ASF joint limits");
+  add_max_seconds_option(cmd, a->max_seconds);
   cmd->add_flag("--line", a->line, "Write the straight line in angle space instead");
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->callback([a] { run_geodesic(*a); });

@@ -24,6 +24,7 @@ struct MatrixArgs {
   std::string metric, out, labels;
   std::vector<std::string> motions;
   int segments = 10, threads = 0;
+  double max_seconds = 0;
   bool limits = false, json = false;
 };
 
@@ -78,6 +79,7 @@ void run_matrix(const MatrixArgs& args) {
     o.metric = metric;
     o.segments = args.segments;
     o.limits = args.limits;
+    o.geodesic.max_seconds = args.max_seconds;
     o.threads = threads;
     o.progress = [&](std::size_t done, std::size_t) { progress.update(done); };
     if (in_job()) {  // under mpirun: every rank its blocks, one .npy written with MPI-IO (cluster.hpp)
@@ -133,6 +135,7 @@ void add_matrix(CLI::App& app) {
   cmd->add_option("--out", a->out, "Output matrix, float64 .npy (several metrics: OUT.<metric>.npy)")->required();
   cmd->add_option("--labels", a->labels, "Also write row, file, index, time, trial of every row (.tsv)");
   cmd->add_flag("--limits", a->limits, "Geodesic inside the ASF joint limits");
+  add_max_seconds_option(cmd, a->max_seconds);
   add_threads_option(cmd, a->threads);
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->callback([a] { as_job([&] { run_matrix(*a); }); });

@@ -46,6 +46,14 @@ FrameSelection frame_selection(const FrameArgs& args) {
   return sel;
 }
 
+void add_max_seconds_option(CLI::App* cmd, double& seconds) {
+  cmd->add_option("--max-seconds", seconds,
+                  "Stop each exact-geodesic solve after S seconds (status time_limit; results then depend on the "
+                  "machine's speed). Default 0: no limit, and a skeleton whose solve could run for minutes is "
+                  "refused (docs/limits.md)")
+      ->check(CLI::NonNegativeNumber);
+}
+
 void add_threads_option(CLI::App* cmd, int& threads) {
   cmd->add_option("--threads", threads, "Threads to use (default: $OMP_NUM_THREADS, else all cores)")
       ->check(CLI::Range(0, kMaxThreads));

@@ -41,6 +41,8 @@ FrameSelection frame_selection(const FrameArgs& args);
 
 // --threads T (default: $OMP_NUM_THREADS, else all cores: thread_count()).
 void add_threads_option(CLI::App* cmd, int& threads);
+// --max-seconds: the exact geodesic's time limit per solve (GeodesicOptions::max_seconds).
+void add_max_seconds_option(CLI::App* cmd, double& seconds);
 inline int resolve_threads(int threads) { return thread_count(threads); }
 
 // Prints one JSON object on stdout (NaN/inf as null).

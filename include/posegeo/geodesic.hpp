@@ -53,6 +53,13 @@ struct GeodesicOptions {
   // good (ρ > 0.75), up to this many steps reuse the last factorisation with the
   // new gradient (a tenth of a step's cost); 0 = factorise every step, as Ceres.
   int factor_reuse = 2;
+  // > 0: a solve stops after this many seconds (status "time_limit") and returns
+  // its curve so far, which never has more energy than the line; the result then
+  // depends on the machine's speed. 0 = no limit. Without one, geodesic() refuses
+  // (InputError) a problem whose max_iterations steps could exceed
+  // kMaxGeodesicWork flops (geodesic_step_flops): on CMU skeletons that is 400×
+  // away, a 300-bone chain (900 dofs) is refused instead of running for minutes.
+  double max_seconds = 0;
   // Checks the options; on failure writes the reason to *error (if given) and returns false.
   bool IsValid(std::string* error) const;
 };
@@ -69,7 +76,7 @@ struct GeodesicSummary {
   int successful_steps = 0;  // of those, the accepted ones
   bool converged = false;
   // "converged" (a tolerance was met, or nothing was left to move: N = 1, or F
-  // constant along the line), "max_iterations", "identical_poses" (a == b: the
+  // constant along the line), "max_iterations", "time_limit" (max_seconds), "identical_poses" (a == b: the
   // constant curve, no solve), "failed" (the solver gave up, or its curve had more
   // energy than the line, which is then returned).
   std::string status;
@@ -84,6 +91,12 @@ struct Geodesic {
 
 Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
                   const Eigen::Ref<const Eigen::VectorXd>& b, const GeodesicOptions& options = {});
+
+// An upper bound of the flops of one solver step on skeleton s: the Jacobians of
+// the N + 1 poses and the factorisation of N − 1 blocks of dofs × dofs (one chain
+// holding every dof). Times max_iterations, it is what geodesic() bounds.
+double geodesic_step_flops(const Skeleton& s, const GeodesicOptions& options);
+inline constexpr double kMaxGeodesicWork = 1e12;  // ≈ 100 s at 10 GFLOP/s
 
 // θₙ = a + (n/N)(b − a), n = 0…N: (N + 1) × dofs.
 RowMatrixXd straight_line(const Eigen::Ref<const Eigen::VectorXd>& a,

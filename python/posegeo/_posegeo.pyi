@@ -234,6 +234,7 @@ def geodesic(
     line: bool = False,
     max_iterations: int = 500,
     solver: str = "block-tridiagonal",
+    max_seconds: float = 0.0,
 ) -> tuple[FloatArray, dict[str, Union[float, int, bool, str]]]:
     """(curve (segments+1, dofs), report with length, line_length, ratio, energy, iterations,
     converged, seconds, status, ...)."""

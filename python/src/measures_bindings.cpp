@@ -78,7 +78,7 @@ py::dict distances_of(const Skeleton& s, const CArray& a, const CArray& b, const
 }
 
 py::tuple geodesic_of(const Skeleton& s, const CArray& a, const CArray& b, int segments, bool limits, bool line,
-                      int max_iterations, const std::string& solver) {
+                      int max_iterations, const std::string& solver, double max_seconds) {
   check_segments(segments);
   auto x = as_pose(a, s, "a");
   auto y = as_pose(b, s, "b");
@@ -87,6 +87,7 @@ py::tuple geodesic_of(const Skeleton& s, const CArray& a, const CArray& b, int s
   o.limits = limits;
   o.max_iterations = max_iterations;
   o.solver = parse_geodesic_solver(solver);
+  o.max_seconds = max_seconds;
   std::string why;
   if (!o.IsValid(&why)) value_error(why);
   Geodesic g;
@@ -195,8 +196,8 @@ Several measures at once: `metrics` is 'all' or a comma list of names; returns
 
   m.def("geodesic", &geodesic_of, py::arg("skeleton"), py::arg("a"), py::arg("b"), py::arg("segments") = 10,
         py::arg("limits") = false, py::arg("line") = false, py::arg("max_iterations") = GeodesicOptions{}.max_iterations,
-        py::arg("solver") = std::string(geodesic_solver_name(GeodesicOptions{}.solver)),
-        R"doc(geodesic(skeleton, a, b, segments=10, limits=False, line=False, max_iterations=500, solver='block-tridiagonal') -> (curve, report)
+        py::arg("solver") = std::string(geodesic_solver_name(GeodesicOptions{}.solver)), py::arg("max_seconds") = 0.0,
+        R"doc(geodesic(skeleton, a, b, segments=10, limits=False, line=False, max_iterations=500, solver='block-tridiagonal', max_seconds=0.0) -> (curve, report)
 
 The discrete geodesic θ₀…θ_N between poses `a` and `b` (N = `segments`): the
 curve with fixed ends minimising Σ‖F(θₙ₋₁) − F(θₙ)‖², started from the straight
@@ -209,7 +210,9 @@ successful_steps, message, segments, curve). `limits` keeps the interior points 
 (widened to the end poses). `line=True` returns the straight line as the curve
 (what ``posegeo geodesic --line`` writes); the report is still the geodesic's.
 `solver`: 'block-tridiagonal' (posegeo's own Levenberg–Marquardt, the default
-and the CLI's) or 'ceres' (the reference).)doc");
+and the CLI's) or 'ceres' (the reference). `max_seconds` > 0 stops the solve
+after that long (status 'time_limit'); with 0 (no limit) a skeleton whose solve
+could run for minutes (docs/limits.md, "Time") is refused.)doc");
 
   m.def(
       "straight_line",

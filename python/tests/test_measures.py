@@ -106,6 +106,18 @@ def test_geodesic_curve_and_report(two_bone, rng):
     assert r2["curve"] == "line" and r2["length"] == r["length"]
 
 
+def test_geodesic_time_limit(run16):
+    # A limit shorter than one step stops either solver at its first check: status
+    # 'time_limit', not converged, and still no more energy than the straight line.
+    a, b = run16.motion.theta[10], run16.motion.theta[120]
+    for solver in ["block-tridiagonal", "ceres"]:
+        _, r = posegeo.geodesic(run16.skeleton, a, b, solver=solver, max_seconds=1e-9)
+        assert r["status"] == "time_limit" and not r["converged"]
+        assert r["energy"] <= r["line_energy"]
+    with pytest.raises(ValueError, match="max_seconds"):
+        posegeo.geodesic(run16.skeleton, a, b, max_seconds=-1.0)
+
+
 def test_geodesic_limits(two_bone):
     lo, hi = two_bone.lower_limits, two_bone.upper_limits
     a = np.radians([80, 40, 25, -110, 15])

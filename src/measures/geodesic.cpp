@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <limits>
 
 #include "geodesic_solvers.hpp"
@@ -62,6 +64,7 @@ bool GeodesicOptions::IsValid(std::string* error) const {
                            " for the geodesic, not " + std::to_string(segments));
   if (max_iterations < 1) return fail(error, "max_iterations must be at least 1");
   if (factor_reuse < 0) return fail(error, "factor_reuse must be >= 0");
+  if (!(std::isfinite(max_seconds) && max_seconds >= 0)) return fail(error, "max_seconds must be finite and >= 0");
   const std::pair<const char*, double> tolerances[] = {{"function_tolerance", function_tolerance},
                                                        {"gradient_tolerance", gradient_tolerance},
                                                        {"parameter_tolerance", parameter_tolerance}};
@@ -70,6 +73,11 @@ bool GeodesicOptions::IsValid(std::string* error) const {
   if (solver != GeodesicSolver::Ceres && solver != GeodesicSolver::BlockTridiagonal)
     return fail(error, "unknown solver");
   return true;
+}
+
+double geodesic_step_flops(const Skeleton& s, const GeodesicOptions& options) {
+  const double d = s.dofs, m = 3.0 * s.joints(), N = options.segments;
+  return 2 * (N + 1) * m * d * d + (N - 1) * d * d * d;
 }
 
 RowMatrixXd straight_line(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
@@ -149,6 +157,16 @@ Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a_
   check_memory(8.0 * ((N + 1) * m * d + 5.0 * (N - 1) * d * d),
                "the geodesic of " + std::to_string(N) + " segments on " + std::to_string(s.dofs) + " dofs",
                s.source);
+  // Its time: without a time limit, refuse what could take longer than kMaxGeodesicWork.
+  const double work = geodesic_step_flops(s, options) * options.max_iterations;
+  if (options.max_seconds == 0 && work > kMaxGeodesicWork) {
+    std::ostringstream msg;
+    msg << "the geodesic of " << N << " segments on " << s.dofs << " dofs could take " << std::setprecision(2)
+        << work << " flops (" << options.max_iterations << " steps of " << geodesic_step_flops(s, options)
+        << "), more than posegeo's bound of " << kMaxGeodesicWork
+        << ": set a time limit (--max-seconds S, GeodesicOptions::max_seconds) or use fewer segments";
+    throw InputError(s.source, 0, msg.str());
+  }
   Eigen::VectorXd F0 = forward_kinematics(s, a), FN = forward_kinematics(s, b);
   detail::GeodesicProblem problem{s,       g.curve, F0, FN, options.limits ? &lower : nullptr,
                                   options.limits ? &upper : nullptr, options};

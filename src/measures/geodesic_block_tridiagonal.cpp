@@ -23,6 +23,7 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -95,10 +96,17 @@ class Solver {
       radius /= decrease_factor;
       decrease_factor *= 2;
     };
+    const auto started = std::chrono::steady_clock::now();
     while (true) {
       if (r.iterations >= o.max_iterations) {
         r.status = "max_iterations";
         r.message = "Maximum number of iterations reached.";
+        return r;
+      }
+      if (o.max_seconds > 0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() >= o.max_seconds) {
+        r.status = "time_limit";
+        r.message = "Time limit reached.";
         return r;
       }
       if (radius < kMinRadius) return done(r, "Minimum trust region radius reached.");

@@ -142,6 +142,7 @@ GeodesicReport solve_geodesic_ceres(const GeodesicProblem& p) {
   if (so.linear_solver_type == ceres::SPARSE_NORMAL_CHOLESKY) so.sparse_linear_algebra_library_type = sparse_library();
   so.num_threads = 1;  // callers parallelise over pairs
   so.max_num_iterations = o.max_iterations;
+  if (o.max_seconds > 0) so.max_solver_time_in_seconds = o.max_seconds;
   so.function_tolerance = o.function_tolerance;
   so.gradient_tolerance = o.gradient_tolerance;
   so.parameter_tolerance = o.parameter_tolerance;
@@ -167,8 +168,10 @@ GeodesicReport solve_geodesic_ceres(const GeodesicProblem& p) {
   r.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
   r.successful_steps = std::max(summary.num_successful_steps - 1, 0);
   r.converged = summary.termination_type == ceres::CONVERGENCE;
+  // Ceres ends both the iteration and the time limit with NO_CONVERGENCE.
+  const bool out_of_time = o.max_seconds > 0 && summary.total_time_in_seconds >= o.max_seconds;
   r.status = r.converged                                    ? "converged"
-             : summary.termination_type == ceres::NO_CONVERGENCE ? "max_iterations"
+             : summary.termination_type == ceres::NO_CONVERGENCE ? (out_of_time ? "time_limit" : "max_iterations")
                                                                  : "failed";
   r.message = summary.message;
   return r;

@@ -194,18 +194,26 @@ TEST_F(CliHardening, TheMemoryLimitIsNamedWithHowToRaiseIt) {
   EXPECT_EQ(fs::file_size(d / "D.npy"), 128u + 100 * 100 * 8);
 }
 
-TEST_F(CliHardening, AGeodesicTooLargeForTheMemoryLimitIsRefusedBeforeTheSolve) {
-  // A BVH chain of 300 joints with 3 rotations each: 900 dofs, 302 joints (End Site).
+// A BVH chain of `joints` joints with 3 rotations each (3·joints dofs, plus the
+// root's position and an End Site), two frames: all angles 0, then all 1 degree.
+std::string bvh_chain(int joints) {
   std::string t = "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n";
-  for (int i = 0; i < 300; ++i) t += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n";
+  for (int i = 0; i < joints; ++i)
+    t += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n";
   t += "End Site\n{\nOFFSET 0 1 0\n}\n";
-  for (int i = 0; i <= 300; ++i) t += "}\n";
+  for (int i = 0; i <= joints; ++i) t += "}\n";
   t += "MOTION\nFrames: 2\nFrame Time: 0.01\n";
   for (int f = 0; f < 2; ++f) {
     t += "0 0 0";
-    for (int k = 0; k < 900; ++k) t += f == 0 ? " 0" : " 1";
+    for (int k = 0; k < 3 * joints; ++k) t += f == 0 ? " 0" : " 1";
     t += "\n";
   }
+  return t;
+}
+
+TEST_F(CliHardening, AGeodesicTooLargeForTheMemoryLimitIsRefusedBeforeTheSolve) {
+  // 300 joints: 900 dofs, 302 joints (End Site).
+  const std::string t = bvh_chain(300);
   spit(d / "chain.bvh", t);
   // 8 bytes x ((10 + 1) x 906 x 900 + 5 x 9 x 900^2) = 346.5 MiB.
   auto r = cli("distance " + quote(p("chain.bvh@0")) + " " + quote(p("chain.bvh@1")) +
@@ -216,6 +224,26 @@ TEST_F(CliHardening, AGeodesicTooLargeForTheMemoryLimitIsRefusedBeforeTheSolve) 
                        "100 MiB (3/4 of the available memory by default; raise it with --max-memory SIZE or "
                        "POSEGEO_MAX_MEMORY=SIZE, e.g. 64G)\n");
   EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST_F(CliHardening, AGeodesicThatCouldRunForMinutesIsRefusedUnlessTimeLimited) {
+  // 150 joints, 450 dofs: one step bounds at 2(N+1)·m·d² + (N−1)·d³ = 2.8e9 flops
+  // (m = 3·152 coordinates), 500 steps 1.4e12 > 1e12: refused, naming the file.
+  spit(d / "chain.bvh", bvh_chain(150));
+  const std::string pair = quote(p("chain.bvh@0")) + " " + quote(p("chain.bvh@1"));
+  auto r = cli("distance " + pair + " --json");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.err.rfind("posegeo: " + p("chain.bvh") + ": the geodesic of 10 segments on 450 dofs could take 1.4e+12 flops", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("--max-seconds"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  // With a time limit it runs, stops at the limit, and keeps the promise of never
+  // more energy than the straight line.
+  r = cli("distance " + pair + " --metric geodesic --max-seconds 0.2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["geodesic"]["status"], "time_limit");
+  EXPECT_LE(j["geodesic"]["energy"].get<double>(), j["geodesic"]["line_energy"].get<double>());
+  EXPECT_EQ(cli("distance " + pair + " --max-seconds -1").exit_code, 2);
 }
 
 // ---------------------------------------------------------------- results

@@ -115,6 +115,8 @@ TEST(GeodesicOptions, IsValid) {
   EXPECT_FALSE(bad([](GeodesicOptions& o) { o.function_tolerance = -1e-3; }));
   EXPECT_FALSE(bad([](GeodesicOptions& o) { o.gradient_tolerance = std::nan(""); }));
   EXPECT_FALSE(bad([](GeodesicOptions& o) { o.parameter_tolerance = INFINITY; }));
+  EXPECT_FALSE(bad([](GeodesicOptions& o) { o.max_seconds = -1; }));
+  EXPECT_FALSE(bad([](GeodesicOptions& o) { o.max_seconds = std::nan(""); }));
   GeodesicOptions zero;
   zero.function_tolerance = zero.gradient_tolerance = zero.parameter_tolerance = 0;
   zero.segments = 1;
@@ -360,6 +362,33 @@ TEST(GeodesicRealData, NeverMoreEnergyThanTheLine) {
     converged += g.summary.converged;
   }
   EXPECT_EQ(converged, 50);
+}
+
+// A time limit shorter than one step: both solvers stop at their first check
+// with status time_limit, not converged, and the curve they return still has no
+// more energy than the line (the guarantee geodesic() keeps for any stop).
+TEST(GeodesicRealData, ATimeLimitStopsEitherSolver) {
+  const auto& t = test::cmu_trial("16_15");
+  for (const GeodesicSolver solver : kSolvers) {
+    GeodesicOptions o = with_solver(solver);
+    o.max_seconds = 1e-9;
+    const Geodesic g = geodesic(t.skeleton, frame(t, 10), frame(t, 300), o);
+    SCOPED_TRACE(g.summary.message);
+    EXPECT_EQ(g.summary.status, "time_limit");
+    EXPECT_FALSE(g.summary.converged);
+    EXPECT_LE(g.summary.energy, g.summary.line_energy);
+  }
+}
+
+// The work bound (geodesic_step_flops × max_iterations ≤ kMaxGeodesicWork without
+// a time limit): the closed form of the step bound on subject 16 (56 dofs, 31
+// joints), far inside the bound for CMU skeletons.
+TEST(GeodesicOptions, StepFlopsBound) {
+  const auto& t = test::cmu_trial("16_15");
+  GeodesicOptions o;
+  const double d = 56, m = 93;
+  EXPECT_EQ(geodesic_step_flops(t.skeleton, o), 2 * 11 * m * d * d + 9 * d * d * d);
+  EXPECT_LT(geodesic_step_flops(t.skeleton, o) * o.max_iterations * 100, kMaxGeodesicWork);
 }
 
 TEST(GeodesicRealData, OursAgreesWithCeres) {

@@ -30,7 +30,9 @@ TEST(MatrixBlocks, CoverTheUpperTriangleOnce) {
         pairs += b.pairs();
         for (Eigen::Index r = b.row0; r < b.row0 + b.rows; ++r)
           for (Eigen::Index c = b.col0; c < b.col0 + b.cols; ++c)
-            if (r < c) EXPECT_TRUE(seen.emplace(r, c).second) << r << "," << c << " twice";
+            if (r < c) {
+              EXPECT_TRUE(seen.emplace(r, c).second) << r << "," << c << " twice";
+            }
       }
       EXPECT_EQ(seen.size(), static_cast<std::size_t>(n * (n - (n > 0)) / 2)) << n << " " << edge;
       EXPECT_EQ(pairs, seen.size());
