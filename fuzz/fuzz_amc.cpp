@@ -22,6 +22,7 @@ const posegeo::Skeleton& cmu_skeleton() {
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   (void)cmu_skeleton();  // a broken embedded skeleton fails here, not as a "finding"
+  posegeo::fuzz::use_small_memory_limit();
   return 0;
 }
 

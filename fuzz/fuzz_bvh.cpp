@@ -7,6 +7,11 @@
 
 #include "harness.hpp"
 
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  posegeo::fuzz::use_small_memory_limit();
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {

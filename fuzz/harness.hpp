@@ -18,12 +18,19 @@
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/bvh.hpp"
+#include "posegeo/limits.hpp"
 #include "posegeo/motion.hpp"
 #include "posegeo/pose_ref.hpp"
 #include "posegeo/skeleton.hpp"
 #include "../src/core/utf8.hpp"
 
 namespace posegeo::fuzz {
+
+// The targets run under a 64 MiB memory limit (limits.hpp), far below libFuzzer's
+// 2 GB -rss_limit_mb: an input whose frames or values would pass it meets
+// posegeo's own check (an InputError, an expected rejection), so fuzzing covers
+// that check instead of stopping at libFuzzer's out-of-memory report.
+inline void use_small_memory_limit() { set_memory_limit(std::size_t{64} << 20); }
 
 // A violated invariant: always a finding.
 class HarnessError : public std::logic_error {

@@ -46,7 +46,7 @@ endif()
 # ranks on loopback, a bad file on one rank, a rank killed mid-run (tests/mpi). As
 # root, Open MPI wants the two OMPI_ALLOW_RUN_AS_ROOT variables. `ctest -L mpi`.
 if(POSEGEO_MPI AND EXISTS /usr/bin/python3)
-  foreach(case matrix_angle matrix_geodesic_approx matrix_geodesic knn_graph knn_query bad_input_one_rank
+  foreach(case matrix_angle matrix_geodesic_approx matrix_geodesic knn_graph knn_query symlink_and_device_outputs bad_input_one_rank
                kill_one_rank)
     add_test(NAME mpi_${case} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_cli_test.py ${case})
     set_tests_properties(mpi_${case} PROPERTIES LABELS mpi TIMEOUT 300 ENVIRONMENT

@@ -44,6 +44,17 @@ void run_matrix(const MatrixArgs& args) {
   for (Metric m : metrics) paths.push_back(out_path(args.out, m, several));
   if (!args.labels.empty()) paths.push_back(args.labels);
   check_outputs(paths, args.motions, args.load);
+  // Under mpirun the matrices go through MPI-IO into a temporary that rank 0 renames:
+  // a regular file only (a symlink's target, as OutputFiles writes it), never a device.
+  std::vector<std::string> job_paths;
+  if (in_job())
+    for (std::size_t k = 0; k < metrics.size(); ++k) {
+      const OutputTarget t = resolve_output(paths[k]);
+      if (t.write_through)
+        throw UsageError("--out " + paths[k] +
+                         ": under mpirun a matrix is written with MPI-IO into a regular file, not a device or FIFO");
+      job_paths.push_back(t.final_path);
+    }
   const FrameSelection selection = frame_selection(args.frames);
   const int threads = resolve_threads(args.threads);
 
@@ -83,7 +94,7 @@ void run_matrix(const MatrixArgs& args) {
     o.threads = threads;
     o.progress = [&](std::size_t done, std::size_t) { progress.update(done); };
     if (in_job()) {  // under mpirun: every rank its blocks, one .npy written with MPI-IO (cluster.hpp)
-      seconds += job_pairwise_npy(s, set.theta, o, paths[k]);
+      seconds += job_pairwise_npy(s, set.theta, o, job_paths[k]);
       progress.finish();
     } else {
       if (D.size() == 0) D.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));

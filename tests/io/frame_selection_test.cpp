@@ -1,9 +1,13 @@
 // FrameSelection: the one --frames/--fps/--stride rule, checked against
 // hand-listed index sets and its refusals.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <limits>
+#include <string>
 
 #include "posegeo/error.hpp"
 #include "posegeo/frame_selection.hpp"
@@ -72,6 +76,30 @@ TEST(ThreadCount, ArgumentThenEnvironmentThenCores) {
   EXPECT_GE(thread_count(0), 1);
   if (old) ::setenv("OMP_NUM_THREADS", saved.c_str(), 1);
   else ::unsetenv("OMP_NUM_THREADS");
+}
+
+// Under a process limit (ulimit -u 8, set in a child so the test process keeps
+// its own), more threads than that are a UsageError, not libgomp's abort.
+TEST(ThreadCount, MoreThanTheProcessLimitIsRefused) {
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    struct rlimit lim {8, 8};
+    if (::setrlimit(RLIMIT_NPROC, &lim) != 0) ::_exit(10);
+    int code = 0;
+    try {
+      thread_count(9);
+      code = 11;
+    } catch (const UsageError& e) {
+      if (std::string(e.what()).find("process limit of 8") == std::string::npos) code = 12;
+    }
+    if (thread_count(8) != 8) code = 13;
+    ::_exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@ import json
 import os
 import shutil
 import signal
+import stat
 import subprocess
 import sys
 import tempfile
@@ -110,6 +111,33 @@ def case_knn_query():
                 "--frames", "0:60", "--out", out]
     outs = lambda out: [out + ".indices.npy", out + ".distances.npy", out + ".rows.tsv"]
     same_files_as_one_process(command, outs, ranks=(2, 3))
+
+
+def case_symlink_and_device_outputs():
+    """Under mpirun, as in one process, a symlinked --out keeps the link and writes
+    its target; a FIFO or device is refused (MPI-IO writes regular files) with
+    exit 2 and left as it was."""
+    with tempfile.TemporaryDirectory() as d:
+        args = ["matrix", BVH, "--metric", "angle", "--frames", "0:40"]
+        rc, _, err = run([CLI] + args + ["--out", os.path.join(d, "one.npy")], d)
+        check(rc == 0, f"single process failed: {err}")
+        os.makedirs(os.path.join(d, "real"))
+        with open(os.path.join(d, "real", "D.npy"), "w") as f:
+            f.write("old")  # posegeo follows a symlink only to an existing file
+        os.symlink(os.path.join("real", "D.npy"), os.path.join(d, "link.npy"))
+        rc, _, err = run(mpirun(2, [CLI] + args + ["--out", os.path.join(d, "link.npy")]), d)
+        check(rc == 0, f"-np 2 into a symlink failed ({rc}): {err}")
+        check(os.path.islink(os.path.join(d, "link.npy")), "the symlink was replaced")
+        check(read(os.path.join(d, "real", "D.npy")) == read(os.path.join(d, "one.npy")),
+              "the symlink's target differs from the single process's matrix")
+        fifo = os.path.join(d, "pipe.npy")
+        os.mkfifo(fifo)
+        rc, _, err = run(mpirun(2, [CLI] + args + ["--out", fifo]), d)
+        check(rc == 2, f"-np 2 --out FIFO: exit {rc}, stderr {err}")
+        mine = [l for l in err.splitlines() if l.startswith("posegeo:")]
+        check(len(mine) == 1 and "regular file" in mine[0], f"messages {mine}")
+        check(stat.S_ISFIFO(os.lstat(fifo).st_mode), "the FIFO was replaced")
+        print("symlinked --out written through its target; a FIFO refused under mpirun")
 
 
 def case_bad_input_one_rank():
