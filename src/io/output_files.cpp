@@ -41,7 +41,7 @@ int register_temp(const std::string& path) {
   return -1;
 }
 
-void unregister_temp(const std::string& path) {
+void unregister_temp(const std::string& path) noexcept {
   for (auto& slot : g_temps) {
     int expected = 2;
     if (slot.state.load() == 2 && std::strcmp(slot.path, path.c_str()) == 0 &&
@@ -189,13 +189,7 @@ std::size_t OutputFiles::open(const std::string& path) {
   }
   struct stat st {};
   if (::stat(f.target.final_path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) f.mode = st.st_mode & 07777;
-  static std::atomic<unsigned long> counter{0};
-  const auto stamp = static_cast<unsigned long>(std::chrono::steady_clock::now().time_since_epoch().count());
-  // Unique among processes (pid), threads (counter) and reruns (time stamp).
-  f.tmp = f.target.final_path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1)) +
-          "." + std::to_string(stamp % 1000000007ul);
-  // Registered before it exists, so a signal between open and registration leaves nothing.
-  register_temp(f.tmp);
+  f.tmp = temporary_beside(f.target.final_path);
   f.fd = ::open(f.tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (f.fd < 0) {
     const int e = errno;
@@ -251,6 +245,19 @@ void OutputFiles::publish() {
   }
   files_.clear();
 }
+
+std::string temporary_beside(const std::string& final_path) {
+  static std::atomic<unsigned long> counter{0};
+  const auto stamp = static_cast<unsigned long>(std::chrono::steady_clock::now().time_since_epoch().count());
+  // Unique among processes (pid), threads (counter) and reruns (time stamp).
+  std::string tmp = final_path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1)) +
+                    "." + std::to_string(stamp % 1000000007ul);
+  // Registered before it exists, so a signal between open and registration leaves nothing.
+  register_temp(tmp);
+  return tmp;
+}
+
+void release_temporary(const std::string& tmp) noexcept { unregister_temp(tmp); }
 
 void remove_temporary_files() noexcept {
   for (auto& slot : g_temps)

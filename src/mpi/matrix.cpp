@@ -7,13 +7,11 @@
 // at most kRoundBytes per rank (one collective write each: a file view of the
 // rank's pieces, sorted by offset). Rank 0 renames the file after every rank has
 // written it.
-#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <optional>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +24,7 @@
 #include "mpi_job.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/io/npy.hpp"
+#include "posegeo/io/output_files.hpp"
 
 namespace posegeo::mpi {
 namespace {
@@ -49,11 +48,6 @@ struct Piece {
   const double* src;
   Eigen::Index stride, len;
 };
-
-std::string temporary_name(const std::string& path) {
-  const auto stamp = static_cast<unsigned long>(std::chrono::steady_clock::now().time_since_epoch().count());
-  return path + ".tmp." + std::to_string(::getpid()) + ".mpi." + std::to_string(stamp % 1000000007ul);
-}
 
 // Writes this rank's pieces (sorted by offset) in rounds; MPI's error, or success.
 int write_pieces(MPI_File fh, const std::vector<Piece>& pieces) {
@@ -101,34 +95,6 @@ int write_pieces(MPI_File fh, const std::vector<Piece>& pieces) {
   }
   return error;
 }
-
-// While the temporary exists, SIGTERM and SIGINT on rank 0 remove it first (mpirun
-// sends SIGTERM to the other ranks when one dies): no partial file is left.
-char g_temporary[4096];
-extern "C" void remove_temporary(int sig) {
-  ::unlink(g_temporary);
-  ::signal(sig, SIG_DFL);
-  ::raise(sig);
-}
-struct RemoveOnSignal {
-  struct sigaction old_term {}, old_int {};
-  bool armed = false;
-  explicit RemoveOnSignal(const std::string& path) {
-    if (path.size() >= sizeof g_temporary) return;
-    std::memcpy(g_temporary, path.c_str(), path.size() + 1);
-    struct sigaction sa {};
-    sa.sa_handler = remove_temporary;
-    sigemptyset(&sa.sa_mask);
-    ::sigaction(SIGTERM, &sa, &old_term);
-    ::sigaction(SIGINT, &sa, &old_int);
-    armed = true;
-  }
-  ~RemoveOnSignal() {
-    if (!armed) return;
-    ::sigaction(SIGTERM, &old_term, nullptr);
-    ::sigaction(SIGINT, &old_int, nullptr);
-  }
-};
 
 }  // namespace
 
@@ -192,11 +158,15 @@ double write_pairwise_npy(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>
   }
   std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.at < b.at; });
 
-  // Write: one temporary, named by rank 0.
-  std::string tmp = job().rank == 0 ? temporary_name(path) : std::string();
+  // Write: one temporary, named by rank 0 and registered there, so that the CLI's
+  // signal handler removes it (mpirun sends SIGTERM to the others when one dies).
+  std::string tmp = job().rank == 0 ? temporary_beside(path) : std::string();
   detail::broadcast(tmp, 0);
-  std::optional<RemoveOnSignal> guard;
-  if (job().rank == 0) guard.emplace(tmp);
+  auto remove_tmp = [&] {
+    if (job().rank != 0) return;
+    ::unlink(tmp.c_str());
+    release_temporary(tmp);
+  };
   MPI_File fh = MPI_FILE_NULL;
   int rc = MPI_File_open(MPI_COMM_WORLD, tmp.c_str(), MPI_MODE_CREATE | MPI_MODE_EXCL | MPI_MODE_WRONLY,
                          MPI_INFO_NULL, &fh);
@@ -207,7 +177,7 @@ double write_pairwise_npy(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>
     detail::agree(rc == MPI_SUCCESS ? nullptr : io_error(rc));
   } catch (...) {
     // A file some ranks opened stays open (closing is collective); rank 0 removes it.
-    if (job().rank == 0) ::unlink(tmp.c_str());
+    remove_tmp();
     throw;
   }
   if (job().rank == 0) {
@@ -227,8 +197,9 @@ double write_pairwise_npy(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>
       if (job().rank == 0 && std::rename(tmp.c_str(), path.c_str()) != 0)
         throw InputError(path, 0, std::string("cannot write: ") + std::strerror(errno));
     });
+    if (job().rank == 0) release_temporary(tmp);
   } catch (...) {
-    if (job().rank == 0) ::unlink(tmp.c_str());
+    remove_tmp();
     throw;
   }
   return seconds;
