@@ -35,6 +35,8 @@ nlohmann::json run_classification(const Context& ctx, const FrameSet& set, const
 
   for (const auto& [metric, M] : D) {
     int correct_frames = 0, correct_trials = 0, ties = 0;
+    // The paper's protocol: only the walking trials are tested (each against the 19 others).
+    int walk_correct_frames = 0, walk_correct_trials = 0;
     std::vector<double> per_trial;
     std::vector<std::string> wrong;
     for (int t = 0; t < set.trials(); ++t) {
@@ -52,13 +54,17 @@ nlohmann::json run_classification(const Context& ctx, const FrameSet& set, const
       if (votes[0] == votes[1]) ++ties;
       if (votes[truth] > votes[1 - truth]) ++correct_trials;
       else wrong.push_back(ctx.data->entry(set.rows[t]).trial);
+      if (truth == 0) walk_correct_frames += votes[0], walk_correct_trials += votes[0] > votes[1] ? 1 : 0;
     }
     out[std::string(metric_name(metric))] = {
         {"frame_accuracy", static_cast<double>(correct_frames) / n},
         {"sequence_accuracy", static_cast<double>(correct_trials) / set.trials()},
         {"ties", ties},
         {"misclassified_trials", wrong},
-        {"per_trial_frame_accuracy", per_trial}};
+        {"per_trial_frame_accuracy", per_trial},
+        {"walking_only",
+         {{"frame_accuracy", frames_of_class[0] ? static_cast<double>(walk_correct_frames) / frames_of_class[0] : 0.0},
+          {"sequence_accuracy", trials_of[0] ? static_cast<double>(walk_correct_trials) / trials_of[0] : 0.0}}}};
   }
   return out;
 }

@@ -22,8 +22,17 @@ nlohmann::json run_mds_first_component(Context& ctx);
 // §3.3: leave-one-trial-out nearest-neighbour walk/run classification. `set` holds
 // the trials (class 0 = walk, 1 = run), `D` one matrix per measure over its frames.
 nlohmann::json run_classification(const Context& ctx, const FrameSet& set, const Matrices& D);
+// §3.3 over `draws` random draws of the trials per stratum (classification_draws.cpp):
+// results.json's classification.draws.
+nlohmann::json run_classification_draws(Context& ctx, int draws);
 // §3.4: medoid-shift with two clusters on every (walk, run) pair of trials of `set`.
 nlohmann::json run_clustering(const Context& ctx, const FrameSet& set, const Matrices& D);
+// §3.4 measured further (clustering_scan.cpp), on whatever measures D holds: the
+// accuracy over the whole range of bandwidths giving two clusters, tasks of equal
+// class sizes, angle without the extremity dofs, agreement with the gait phase.
+// Keys to merge into run_clustering's object.
+nlohmann::json run_clustering_analyses(const Context& ctx, const FrameSet& set, const Matrices& D,
+                                       const std::string& figure_name);
 
 // Beyond the paper: experiments 3 and 4 (angle, position, spheres, geodesic-approx)
 // on the trial selections of seeds S+1 … S+seeds; spread of the accuracies.

@@ -1,6 +1,7 @@
 // Figures: the experiments write their data as JSON / .npy into OUT/figures-data;
 // experiments/figures.py (matplotlib, /usr/bin/python3) turns them into
 // OUT/figures/*.png. A missing interpreter or matplotlib is reported, not fatal.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -62,8 +63,10 @@ nlohmann::json make_figures(const Context& ctx, const std::string& out_dir) {
                           " > " + shell_quote(log) + " 2>&1";
   const int rc = std::system(cmd.c_str());
   std::vector<std::string> files;
-  for (const char* name : {"fig1b.png", "fig3a.png", "fig3b.png", "fig4a.png", "fig4b.png", "fig4c.png"})
-    if (fs::exists(out_dir + "/figures/" + name, ec)) files.push_back(std::string("figures/") + name);
+  // Every figure figures.py drew (reproduce cleared the folder before the run).
+  for (const auto& f : fs::directory_iterator(out_dir + "/figures", ec))
+    if (f.path().extension() == ".png") files.push_back("figures/" + f.path().filename().string());
+  std::sort(files.begin(), files.end());
   out["files"] = files;
   if (rc != 0) {
     out["status"] = "failed";

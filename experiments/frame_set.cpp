@@ -55,6 +55,19 @@ FrameSet frame_set_with_stride(Context& ctx, const std::vector<int>& rows,
   return build_frame_set(ctx, rows, classes, sel);
 }
 
+nlohmann::json source_frame_rates(const Context& ctx, const FrameSet& set) {
+  std::map<double, std::pair<int, int>> by_fps;  // fps -> (stride, trials); stride 0 where a trial has < 2 frames
+  for (int t = 0; t < set.trials(); ++t) {
+    auto& slot = by_fps[ctx.data->entry(set.rows[t]).fps];
+    if (set.begin[t + 1] - set.begin[t] >= 2 && slot.first == 0)
+      slot.first = set.frame_index[set.begin[t] + 1] - set.frame_index[set.begin[t]];
+    ++slot.second;
+  }
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [fps, st] : by_fps) out.push_back({{"fps", fps}, {"stride", st.first}, {"trials", st.second}});
+  return out;
+}
+
 Matrices distance_matrices(const Context& ctx, const FrameSet& set, const std::vector<Metric>& metrics) {
   Matrices out;
   for (Metric m : metrics) {

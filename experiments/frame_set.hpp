@@ -37,6 +37,10 @@ FrameSet frame_set_at_fps(Context& ctx, const std::vector<int>& rows, const std:
 FrameSet frame_set_with_stride(Context& ctx, const std::vector<int>& rows,
                                const std::vector<int>& classes, int stride);
 
+// The recordings' own frame rates behind the set: per distinct manifest fps, the
+// stride between the set's frames of a trial and how many trials ([{fps, stride, trials}]).
+nlohmann::json source_frame_rates(const Context& ctx, const FrameSet& set);
+
 using Matrices = std::map<Metric, Eigen::MatrixXd>;
 // One pairwise matrix per measure over all frames of the set.
 Matrices distance_matrices(const Context& ctx, const FrameSet& set, const std::vector<Metric>& metrics);

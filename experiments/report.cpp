@@ -6,72 +6,11 @@
 #include <sstream>
 
 #include "experiments.hpp"
+#include "report_common.hpp"
 
 namespace posegeo::experiments {
+using namespace report;
 namespace {
-
-using nlohmann::json;
-
-bool has_number(const json& j, const std::string& key) {
-  return j.is_object() && j.contains(key) && j[key].is_number();
-}
-
-std::string fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "–";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
-std::string sci(double v) {
-  if (!std::isfinite(v)) return "–";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2g", v);
-  return buf;
-}
-
-std::string num(const json& j, const std::string& key, int digits = 3) {
-  return has_number(j, key) ? fixed(j[key].get<double>(), digits) : "–";
-}
-
-std::string pct(const json& j, const std::string& key) {
-  return has_number(j, key) ? fixed(100 * j[key].get<double>(), 1) + " %" : "–";
-}
-
-double get(const json& j, const std::string& key) {
-  return has_number(j, key) ? j[key].get<double>() : std::nan("");
-}
-
-std::string list(const json& a) {
-  std::string s;
-  if (!a.is_array()) return s;
-  for (const auto& x : a) {
-    if (!s.empty()) s += ", ";
-    s += x.is_string() ? x.get<std::string>() : x.dump();
-  }
-  return s;
-}
-
-bool skipped_section(std::ostringstream& md, const json& r) {
-  if (r.is_object() && r.contains("skipped")) {
-    md << "**Skipped:** " << r["skipped"].get<std::string>() << "\n\n";
-    return true;
-  }
-  if (!r.is_object()) {
-    md << "**Not run.**\n\n";
-    return true;
-  }
-  return false;
-}
-
-void figure(std::ostringstream& md, const json& results, const std::string& name, const std::string& caption) {
-  const json& f = results.value("figures", json::object());
-  bool present = false;
-  for (const auto& x : f.value("files", json::array()))
-    if (x == "figures/" + name) present = true;
-  if (present) md << "![" << caption << "](figures/" << name << ")\n\n*" << caption << "*\n\n";
-  else md << "*(" << name << " was not drawn: figures " << f.value("status", std::string("missing")) << ")*\n\n";
-}
 
 const char* kMeasureOrder[] = {"angle", "position", "spheres", "geodesic-approx", "geodesic"};
 
@@ -118,9 +57,15 @@ void clustering_table(std::ostringstream& md, const json& c, bool with_paper) {
 void walk_run_data(std::ostringstream& md, const json& c) {
   md << "Data: " << c.value("walk", 0) << " walking trials (" << list(c.value("walk_trials", json::array()))
      << ") and " << c.value("run", 0) << " running trials (" << list(c.value("run_trials", json::array()))
-     << "), every frame at " << num(c, "fps", 0) << " Hz (every 10th of 120 Hz, from index 0): "
+     << "), every frame at " << num(c, "fps", 0) << " Hz (" << source_rates(c, "from index 0") << "): "
      << c.value("frames", 0) << " frames (" << c.value("walk_frames", 0) << " walk, " << c.value("run_frames", 0)
      << " run). Angles read onto the reference skeleton " << c.value("skeleton", std::string()) << ".\n\n";
+}
+
+// results.json's "exact": {enabled, frame_rate, ...} (a bool in older results).
+bool exact_enabled(const json& R) {
+  const json& e = R.value("exact", json());
+  return e.is_boolean() ? e.get<bool>() : e.is_object() && e.value("enabled", false);
 }
 
 }  // namespace
@@ -143,7 +88,7 @@ std::string format_report(const json& R) {
         "`spheres` = bone-length-weighted angles between bone directions; `geodesic-approx` = length of "
         "the image under F of the straight line in angle space, N = 10 segments; `geodesic` = the "
         "length of the discrete geodesic (N = 10) found by a trust-region solve"
-     << (R.value("exact", false) ? "" : " (run only with `--exact`; not in this run)") << ". "
+     << (exact_enabled(R) ? "" : " (run only with `--exact`; not in this run)") << ". "
      << "Lengths are in the ASF unit (CMU: 1 unit = 5.64 cm). Experiments that compare frames of "
         "different trials (2a/b, 3, 4) evaluate F on one reference skeleton, `"
      << data.value("reference_skeleton", std::string())
@@ -205,9 +150,14 @@ std::string format_report(const json& R) {
                           "the geodesic distance by up to ")
          << fixed(100 * (1 / mn - 1), 1) << " % for these pairs.\n\n";
     figure(md, R, "fig3a.png",
-           "Fig. 3a: the pair with the smallest r: straight line and geodesic in joint angles, projected "
-           "onto the first two principal components of their 22 sample points, over trace(JᵀJ) in that plane");
+           "Fig. 3a: the first pair drawn (the paper shows a random pair): straight line and geodesic in joint "
+           "angles (unregularised and regularised), projected onto the first two principal components of their "
+           "sample points, over trace(JᵀJ) in that plane");
+    figure(md, R, "fig3a_worst.png",
+           "Beyond the paper: the same for the pair with the smallest r");
     figure(md, R, "fig3b.png", "Fig. 3b: histogram of r");
+    ratio_departures(md, R);
+    regularization_section(md, R);
   }
 
   // 2 ---------------------------------------------------------------------------------------------
@@ -273,6 +223,8 @@ std::string format_report(const json& R) {
           "most of its frames (a tie counts as wrong). The paper reports 90 % (angle) and 100 % "
           "(geodesic-approx).\n\n";
     classification_table(md, cl, true);
+    classification_protocols(md, R, cl);
+    classification_draws(md, R);
   }
   md << "### Control: walks and runs of one person (not in the paper)\n\n";
   const json& cl1 = R.value("classification_one_person", json());
@@ -294,6 +246,7 @@ std::string format_report(const json& R) {
           "the best matching of clusters to classes, averaged over tasks. Tasks where no bandwidth gives two "
           "clusters are counted and left out of the mean (the baseline is then given on the same tasks).\n\n";
     clustering_table(md, cu, true);
+    clustering_analyses(md, R, cu, "");
   }
   md << "### Control: walks and runs of one person\n\n";
   const json& cu1 = R.value("clustering_one_person", json());
@@ -301,6 +254,7 @@ std::string format_report(const json& R) {
     md << "Subject " << cu1.value("subject", std::string()) << ", the trials of the classification control ("
        << cu1.value("tasks", 0) << " tasks).\n\n";
     clustering_table(md, cu1, false);
+    clustering_analyses(md, R, cu1, "_one_person");
   }
 
   md << "### All five measures, with the exact geodesic\n\n";
@@ -311,11 +265,15 @@ std::string format_report(const json& R) {
           "of §3 are compared at a lower frame rate).\n\n";
   } else if (!skipped_section(md, ce)) {
     md << "The trials of §3 at " << num(ce, "fps", 0) << " Hz (" << ce.value("frames", 0)
-       << " frames): one exact discrete geodesic (N = 10) per pair of frames, about 5 ms each between "
-          "frames of different trials, would take about 7 minutes for every pair at 12 Hz on 2 cores, "
-          "so here all five measures are compared on the same, sparser frames.\n\n";
+       << " frames): one exact discrete geodesic (N = 10) per pair of frames, all five measures on the same "
+          "frames (the paper could not afford the exact geodesic at all).\n\n";
+    exact_solves(md, R);
     classification_table(md, ce, false);
-    if (ue.is_object() && !ue.contains("skipped")) clustering_table(md, ue, false);
+    classification_protocols(md, R, ce);
+    if (ue.is_object() && !ue.contains("skipped")) {
+      clustering_table(md, ue, false);
+      clustering_analyses(md, R, ue, "_exact");
+    }
   }
 
   // 5 ---------------------------------------------------------------------------------------------
@@ -423,8 +381,9 @@ std::string format_report(const json& R) {
        << " (angle) and " << pct(fc["geodesic-approx"], "histogram_mode") << " (geodesic-approx), medians "
        << pct(fc["angle"], "median") << " and " << pct(fc["geodesic-approx"], "median")
        << ", against modes near 40 % and 80 % in the paper; the direction and the significance agree (p = "
-       << sci(get(fc, "mann_whitney_p")) << "). Our set of trials is not the paper's (it used the whole CMU "
-          "database), and the trials here are down-sampled.\n";
+       << sci(get(fc, "mann_whitney_p")) << "). Our set of trials is not the paper's (it used \"673 "
+          "independent sequences\" of the CMU database; we have " << fc.value("sequences", 0)
+       << "), and the trials here are down-sampled.\n";
   }
   if (cl.is_object() && cl.contains("angle")) {
     const double a = get(cl["angle"], "sequence_accuracy"), g = get(cl["geodesic-approx"], "sequence_accuracy");
@@ -452,9 +411,18 @@ std::string format_report(const json& R) {
          << "has the higher sequence accuracy in " << v.value("higher", 0) << ", the same in " << v.value("equal", 0)
          << " and the lower in " << v.value("lower", 0) << " (mean "
          << pct(ss_["geodesic-approx"]["sequence_accuracy"], "mean") << " against "
-         << pct(ss_["angle"]["sequence_accuracy"], "mean") << " for angle).";
+         << pct(ss_["angle"]["sequence_accuracy"], "mean") << " for angle). ";
     }
-    md << "\n";
+    const json& dr = cl.value("draws", json());
+    if (dr.is_object() && dr.contains("gap_at_least_10"))
+      md << "Over " << dr.value("draws", 0) << " random draws of 10 + 10 trials, a gap of 10 points or more in the "
+            "sequence accuracy favours geodesic-approx in "
+         << fixed(100 * get(dr["gap_at_least_10"], "geodesic_better"), 1) << " % of the draws and angle in "
+         << fixed(100 * get(dr["gap_at_least_10"], "angle_better"), 1) << " %; the paper's exact pair comes out in "
+         << fixed(100 * get(dr, "paper_pair"), 1) << " %. ";
+    md << "The paper had 1096 frames at 12 Hz for its 20 trials (about 55 per trial), we have "
+       << cl.value("frames", 0) << "; it tested the walking sequences only, each against the 19 others (both "
+          "protocols are in §3).\n";
   }
   if (cu.is_object() && cu.contains("angle")) {
     md << "* **Clustering (§3.4).** Mean accuracies " << pct(cu["angle"], "mean_accuracy") << " (angle) and "
@@ -462,9 +430,10 @@ std::string format_report(const json& R) {
           "but the walks have more frames than the runs, so putting all frames in one cluster already scores "
        << pct(cu["baseline"], "mean_accuracy") << ". The balanced accuracies ("
        << pct(cu["angle"], "mean_balanced_accuracy") << " and " << pct(cu["geodesic-approx"], "mean_balanced_accuracy")
-       << ") say how far each measure's two clusters follow walk/run at all. The paper does not say how its "
-          "bandwidth was chosen; ours is searched per task until exactly two clusters result "
-          "(bandwidth_for_clusters), the first such bandwidth found. The smaller cluster holds "
+       << ") say how far each measure's two clusters follow walk/run at all. The paper chose its bandwidth "
+          "\"to achieve the correct number of clusters\", as we do (bandwidth_for_clusters, the first such "
+          "bandwidth found); it does not say which of the bandwidths that give two clusters, and over that "
+          "range the accuracy moves (the scan above). The smaller cluster holds "
        << pct(cu["geodesic-approx"], "mean_smaller_cluster_share") << " (geodesic-approx) and "
        << pct(cu["angle"], "mean_smaller_cluster_share") << " (angle) of the frames on average, the smaller of the two trials "
        << pct(json{{"x", 1 - get(cu["baseline"], "mean_accuracy")}}, "x")
@@ -472,7 +441,9 @@ std::string format_report(const json& R) {
           "separating them. We did not tune the "
           "bandwidth rule towards the paper's numbers.\n";
   }
-  md << "* **Down-sampling.** 12 Hz (every 10th frame from index 0) for §3.3/3.4 as in the paper; for 2c at most "
+  md << "* **Down-sampling.** " << (cl.is_object() ? num(cl, "fps", 0) : std::string("12")) << " Hz ("
+     << (cl.is_object() ? source_rates(cl, "from index 0") : std::string("–"))
+     << ") for §3.3/3.4 as in the paper; for 2c at most "
      << (fc.is_object() ? fc.value("max_frames", 0) : 0)
      << " frames per trial (every k-th frame), to keep all trials within the time budget.\n";
   md << "* **Skeleton.** Cross-trial comparisons use one reference skeleton (see top). With each person's own "

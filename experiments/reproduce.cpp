@@ -35,12 +35,14 @@ std::string reproduce(const ReproduceOptions& options) {
     fs::create_directories(d, ec);
     if (ec || !fs::is_directory(d)) throw InputError(d, 0, "cannot create folder: " + ec.message());
   }
-  // Figures and their data from an earlier run must not pass for this run's.
-  for (const char* f : {"fig1b.png", "fig3a.png", "fig3b.png", "fig4a.png", "fig4b.png", "fig4c.png"})
-    fs::remove(out + "/figures/" + f, ec);
-  for (const char* f : {"fig1b.json", "fig3a.json", "fig3a_trace.npy", "fig3b.json", "fig4ab.json",
-                        "fig4c.json", "figures.log"})
-    fs::remove(ctx.figures_data_dir + "/" + f, ec);
+  // Figures and their data from an earlier run must not pass for this run's: both
+  // folders are reproduce's own, so their .png / .json / .npy / .log files go.
+  for (const std::string& d : {out + "/figures", ctx.figures_data_dir})
+    for (const auto& f : fs::directory_iterator(d, ec)) {
+      const std::string ext = f.path().extension().string();
+      if (f.is_regular_file(ec) && (ext == ".png" || ext == ".json" || ext == ".npy" || ext == ".log"))
+        fs::remove(f.path(), ec);
+    }
 
   // Cross-trial experiments evaluate F on one skeleton: the first trial's ASF.
   ctx.reference_asf = data.entry(0).asf;
@@ -83,6 +85,10 @@ std::string reproduce(const ReproduceOptions& options) {
 
   results["ratio"] = step("ratio", "[1/7] ratio of geodesic to straight-line length (paper 3.1, fig. 3)",
                           [&] { return experiments::run_ratio(ctx); });
+  if (results["ratio"].contains("geodesic_regularization")) {  // a top-level key of results.json
+    results["geodesic_regularization"] = results["ratio"]["geodesic_regularization"];
+    results["ratio"].erase("geodesic_regularization");
+  }
   results["mds_two_persons"] = step("mds_two_persons", "[2/7] MDS of two persons' walks (paper 3.2, fig. 4a/b)",
                                     [&] { return experiments::run_mds_two_persons(ctx); });
   results["mds_first_component"] =
@@ -113,6 +119,9 @@ std::string reproduce(const ReproduceOptions& options) {
       cls["skeleton"] = ctx.reference_asf;
       ctx.say("  clustering " + std::to_string(sel.walks.size() * sel.runs.size()) + " (walk, run) pairs");
       clu = experiments::run_clustering(ctx, set, D);
+      ctx.say("  bandwidth scan, equal class sizes, gait phase, angle without extremities");
+      clu.update(experiments::run_clustering_analyses(ctx, set, D, "clustering_scan" + suffix + ".json"));
+      cls["source_frame_rates"] = clu["source_frame_rates"] = experiments::source_frame_rates(ctx, set);
       clu["fps"] = fps;
       clu["skeleton"] = ctx.reference_asf;
       if (!sel.subject.empty()) cls["subject"] = clu["subject"] = sel.subject;
@@ -136,6 +145,11 @@ std::string reproduce(const ReproduceOptions& options) {
     results["classification_one_person"] = cls;
     results["clustering_one_person"] = clu;
   }
+  // §3.3 over many draws of the trials, from one matrix per measure over every walk and run.
+  if (results["classification"].is_object() && !results["classification"].contains("skipped"))
+    results["classification"]["draws"] =
+        step("classification_draws", "[5b] classification over 300 draws of the trials (paper 3.3, not in the paper)",
+             [&] { return experiments::run_classification_draws(ctx, 300); });
   if (options.exact) {
     // One exact solve between frames of different trials takes about 5 ms: all
     // 170,000 pairs of the 12 Hz frames would take about 7 minutes on 2 cores, so

@@ -21,6 +21,8 @@ enum Stream : unsigned {
   kWalkRunStream = 4,
   kOnePersonStream = 5,
   kMeanPoseStream = 6,
+  kRatioTrialsStream = 7,  // ratio.per_trial: the pairs of the other walking trials
+  kClassificationDrawsStream = 11,  // + stratum index (classification_draws.cpp)
 };
 std::mt19937 make_stream(unsigned seed, Stream stream);
 
