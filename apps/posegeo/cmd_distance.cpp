@@ -18,6 +18,7 @@ struct DistanceArgs {
   std::string a, b, metrics = "all";
   int segments = 10;
   double max_seconds = 0;
+  double regularization = GeodesicOptions{}.regularization;
   bool limits = false, json = false;
 };
 
@@ -31,6 +32,7 @@ void run_distance(const DistanceArgs& args) {
   mo.segments = args.segments;
   mo.limits = args.limits;
   mo.geodesic.max_seconds = args.max_seconds;
+  mo.geodesic.regularization = args.regularization;
   // The pair in the direction every measure takes it (a matrix entry's bits).
   const bool forward = evaluated_from_first(a, b);
 
@@ -49,7 +51,10 @@ void run_distance(const DistanceArgs& args) {
     distances[std::string(metric_name(m))] = d;
   }
   Json out = {{"segments", args.segments}, {"limits", args.limits}, {"distances", distances}};
-  if (summary) out["geodesic"] = summary_json(*summary);
+  if (summary) {
+    out["geodesic"] = summary_json(*summary);
+    out["regularization"] = args.regularization;
+  }
   if (args.json) {
     print_json(out);
     return;
@@ -78,6 +83,7 @@ void add_distance(CLI::App& app) {
   add_segments_option(cmd, a->segments);
   cmd->add_flag("--limits", a->limits, "Keep the geodesic inside the ASF joint limits");
   add_max_seconds_option(cmd, a->max_seconds);
+  add_regularization_option(cmd, a->regularization);
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->callback([a] { run_distance(*a); });
 }

@@ -18,6 +18,7 @@ struct GeodesicArgs {
   std::string a, b, out;
   int segments = 10;
   double max_seconds = 0;
+  double regularization = GeodesicOptions{}.regularization;
   bool limits = false, line = false, json = false;
 };
 
@@ -41,6 +42,7 @@ void run_geodesic(const GeodesicArgs& args) {
   o.segments = args.segments;
   o.limits = args.limits;
   o.max_seconds = args.max_seconds;
+  o.regularization = args.regularization;
   Geodesic g = geodesic(s, a, b, o);
   const std::vector<std::string> inputs = {s.source, args.a, args.b};
   require_finite(g.summary.length, "the geodesic's length", inputs);
@@ -61,6 +63,7 @@ void run_geodesic(const GeodesicArgs& args) {
 
   Json out = summary_json(g.summary);
   out["segments"] = args.segments;
+  out["regularization"] = args.regularization;
   out["curve"] = args.line ? "line" : "geodesic";
   out["out"] = args.out;
   if (args.json) {
@@ -85,6 +88,7 @@ void add_geodesic(CLI::App& app) {
   cmd->add_option("--out", a->out, "Output motion: .amc, .amc.gz or .bvh")->required();
   cmd->add_flag("--limits", a->limits, "Keep the geodesic inside the ASF joint limits");
   add_max_seconds_option(cmd, a->max_seconds);
+  add_regularization_option(cmd, a->regularization);
   cmd->add_flag("--line", a->line, "Write the straight line in angle space instead");
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->callback([a] { run_geodesic(*a); });

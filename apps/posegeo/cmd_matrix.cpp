@@ -1,4 +1,5 @@
 // posegeo matrix: the distance matrix over the selected frames of many motions.
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 
@@ -6,6 +7,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "posegeo/error.hpp"
+#include "posegeo/geodesic.hpp"
 #include "posegeo/io/npy.hpp"
 #include "posegeo/io/output_files.hpp"
 #include "posegeo/limits.hpp"
@@ -25,6 +27,7 @@ struct MatrixArgs {
   std::vector<std::string> motions;
   int segments = 10, threads = 0;
   double max_seconds = 0;
+  double regularization = GeodesicOptions{}.regularization;
   bool limits = false, json = false;
 };
 
@@ -91,6 +94,7 @@ void run_matrix(const MatrixArgs& args) {
     o.segments = args.segments;
     o.limits = args.limits;
     o.geodesic.max_seconds = args.max_seconds;
+    o.geodesic.regularization = args.regularization;
     o.threads = threads;
     o.progress = [&](std::size_t done, std::size_t) { progress.update(done); };
     if (in_job()) {  // under mpirun: every rank its blocks, one .npy written with MPI-IO (cluster.hpp)
@@ -121,6 +125,8 @@ void run_matrix(const MatrixArgs& args) {
               {"ranks", ranks()},
               {"out", several ? Json(outs) : Json(args.out)}};
   if (!args.labels.empty()) out["labels"] = args.labels;
+  if (std::find(metrics.begin(), metrics.end(), Metric::Geodesic) != metrics.end())
+    out["regularization"] = args.regularization;
   if (args.json) {
     print_json(out);
     return;
@@ -147,6 +153,7 @@ void add_matrix(CLI::App& app) {
   cmd->add_option("--labels", a->labels, "Also write row, file, index, time, trial of every row (.tsv)");
   cmd->add_flag("--limits", a->limits, "Geodesic inside the ASF joint limits");
   add_max_seconds_option(cmd, a->max_seconds);
+  add_regularization_option(cmd, a->regularization);
   add_threads_option(cmd, a->threads);
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->callback([a] { as_job([&] { run_matrix(*a); }); });

@@ -75,12 +75,22 @@ namespace posegeo::cli {
 Json summary_json(const GeodesicSummary& s) {
   return {{"length", s.length},         {"line_length", s.line_length}, {"ratio", s.ratio},
           {"energy", s.energy},         {"line_energy", s.line_energy}, {"iterations", s.iterations},
-          {"converged", s.converged},   {"status", s.status},           {"seconds", s.seconds}};
+          {"converged", s.converged},   {"status", s.status},           {"seconds", s.seconds},
+          {"regularization_weight", s.regularization_weight}};
 }
 
 void add_segments_option(CLI::App* cmd, int& segments) {
   cmd->add_option("--segments", segments, "Segments N of the discrete curve (default 10)")
       ->check(CLI::PositiveNumber);
+}
+
+void add_regularization_option(CLI::App* cmd, double& regularization) {
+  cmd->add_option("--regularization", regularization,
+                  "Geodesic: eps of the term eps*s*sum_n |theta_n - theta_n-1|^2 added to the energy, which keeps "
+                  "dofs that barely move F (thumbs, toes) near the straight line; s = the line's energy / "
+                  "sum_n |theta_n - theta_n-1|^2. Lengths stay those of F alone (default 1e-7: they change by "
+                  "< 2e-7 relative on CMU pairs; 0 = the bare energy)")
+      ->check(CLI::NonNegativeNumber);
 }
 
 }  // namespace posegeo::cli

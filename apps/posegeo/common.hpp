@@ -60,6 +60,8 @@ namespace posegeo::cli {
 Json summary_json(const GeodesicSummary& s);
 // --segments N, checked to be at least 1.
 void add_segments_option(CLI::App* cmd, int& segments);
+// --regularization EPS (GeodesicOptions::regularization; default its default, >= 0).
+void add_regularization_option(CLI::App* cmd, double& regularization);
 }  // namespace posegeo::cli
 namespace posegeo::cli {
 // Fails early (UsageError, exit 2), before any work, when an output cannot be

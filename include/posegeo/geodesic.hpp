@@ -60,6 +60,18 @@ struct GeodesicOptions {
   // kMaxGeodesicWork flops (geodesic_step_flops): on CMU skeletons that is 400×
   // away, a 300-bone chain (900 dofs) is refused instead of running for minutes.
   double max_seconds = 0;
+  // The metric's flat directions: dofs that barely move F (fingers, thumbs, toes,
+  // short wrists) leave E flat along them, so its minimiser is not unique there
+  // and the curve wanders. Every solver minimises E + ε·Σₙ‖θₙ − θₙ₋₁‖² instead,
+  // ε = regularization × s, s = E(line) / Σₙ‖θₙ − θₙ₋₁‖²(line) (the metric's scale
+  // along the pair, length unit² / rad²; at the line the term is regularization ×
+  // E(line)). The line minimises the added term, so the curve is the one among
+  // E's near-minimisers nearest the line; a dof that moves nothing stays on it.
+  // length, energy and ratio stay those of F alone (the curve's, not the term's).
+  // The default 1e-7 changes lengths by < 2e-7 relative on CMU pairs and cuts the
+  // largest wander 5× (docs/limits.md, "Regularisation"); 0 = the bare E, bit for
+  // bit the solve without the term.
+  double regularization = 1e-7;
   // Checks the options; on failure writes the reason to *error (if given) and returns false.
   bool IsValid(std::string* error) const;
 };
@@ -74,6 +86,7 @@ struct GeodesicSummary {
   // tolerance (Ceres: summary.iterations.size() − 1); reused-factor steps count.
   int iterations = 0;
   int successful_steps = 0;  // of those, the accepted ones
+  double regularization_weight = 0;  // ε·s of the term used (0 without it)
   bool converged = false;
   // "converged" (a tolerance was met, or nothing was left to move: N = 1, or F
   // constant along the line), "max_iterations", "time_limit" (max_seconds), "identical_poses" (a == b: the
@@ -91,6 +104,18 @@ struct Geodesic {
 
 Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
                   const Eigen::Ref<const Eigen::VectorXd>& b, const GeodesicOptions& options = {});
+
+// The same minimisation started from `start` ((N + 1) × dofs; its interior rows
+// are used, clipped into the box with limits) instead of the straight line: a
+// warm start, e.g. from a neighbouring pair's curve in a matrix of geodesics
+// (PairwiseOptions::geodesic_warm_start). A start whose cost (E plus the
+// regularising term) is above the line's is replaced by the line, so an
+// unrelated curve costs nothing. line_length, ratio and the never-more-energy-
+// than-the-line guarantee still refer to the line. The result depends on the
+// start to the solver's tolerance: geodesic()'s bits only from the line.
+Geodesic geodesic_from(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
+                       const Eigen::Ref<const Eigen::VectorXd>& b, const Eigen::Ref<const RowMatrixXd>& start,
+                       const GeodesicOptions& options = {});
 
 // An upper bound of the flops of one solver step on skeleton s: the Jacobians of
 // the N + 1 poses and the factorisation of N − 1 blocks of dofs × dofs (one chain

@@ -235,9 +235,10 @@ def geodesic(
     max_iterations: int = 500,
     solver: str = "block-tridiagonal",
     max_seconds: float = 0.0,
+    regularization: float = 1e-07,
 ) -> tuple[FloatArray, dict[str, Union[float, int, bool, str]]]:
     """(curve (segments+1, dofs), report with length, line_length, ratio, energy, iterations,
-    converged, seconds, status, ...)."""
+    converged, seconds, status, regularization_weight, ...)."""
 def straight_line(a: ArrayLike, b: ArrayLike, segments: int = 10) -> FloatArray: ...
 def curve_length(skeleton: Skeleton, curve: ArrayLike) -> float: ...
 def curve_energy(skeleton: Skeleton, curve: ArrayLike) -> float: ...

@@ -40,6 +40,7 @@ py::dict report(const GeodesicSummary& g, int segments) {
   d["status"] = g.status;
   d["message"] = g.message;
   d["seconds"] = g.seconds;
+  d["regularization_weight"] = g.regularization_weight;
   d["segments"] = segments;
   d["curve"] = "geodesic";
   return d;
@@ -78,7 +79,7 @@ py::dict distances_of(const Skeleton& s, const CArray& a, const CArray& b, const
 }
 
 py::tuple geodesic_of(const Skeleton& s, const CArray& a, const CArray& b, int segments, bool limits, bool line,
-                      int max_iterations, const std::string& solver, double max_seconds) {
+                      int max_iterations, const std::string& solver, double max_seconds, double regularization) {
   check_segments(segments);
   auto x = as_pose(a, s, "a");
   auto y = as_pose(b, s, "b");
@@ -88,6 +89,7 @@ py::tuple geodesic_of(const Skeleton& s, const CArray& a, const CArray& b, int s
   o.max_iterations = max_iterations;
   o.solver = parse_geodesic_solver(solver);
   o.max_seconds = max_seconds;
+  o.regularization = regularization;
   std::string why;
   if (!o.IsValid(&why)) value_error(why);
   Geodesic g;
@@ -197,7 +199,8 @@ Several measures at once: `metrics` is 'all' or a comma list of names; returns
   m.def("geodesic", &geodesic_of, py::arg("skeleton"), py::arg("a"), py::arg("b"), py::arg("segments") = 10,
         py::arg("limits") = false, py::arg("line") = false, py::arg("max_iterations") = GeodesicOptions{}.max_iterations,
         py::arg("solver") = std::string(geodesic_solver_name(GeodesicOptions{}.solver)), py::arg("max_seconds") = 0.0,
-        R"doc(geodesic(skeleton, a, b, segments=10, limits=False, line=False, max_iterations=500, solver='block-tridiagonal', max_seconds=0.0) -> (curve, report)
+        py::arg("regularization") = GeodesicOptions{}.regularization,
+        R"doc(geodesic(skeleton, a, b, segments=10, limits=False, line=False, max_iterations=500, solver='block-tridiagonal', max_seconds=0.0, regularization=1e-07) -> (curve, report)
 
 The discrete geodesic θ₀…θ_N between poses `a` and `b` (N = `segments`): the
 curve with fixed ends minimising Σ‖F(θₙ₋₁) − F(θₙ)‖², started from the straight
@@ -206,13 +209,17 @@ line (trust region, see `solver`; computed without the GIL).
 Returns `curve`, an (N+1) × dofs array (row 0 is `a`, row N is `b`), and a dict
 with the keys of the CLI's ``geodesic`` object: length, line_length, ratio,
 energy, iterations, converged, seconds, status (plus line_energy,
-successful_steps, message, segments, curve). `limits` keeps the interior points inside the ASF joint limits
+successful_steps, message, segments, curve, regularization_weight). `limits` keeps the interior points inside the ASF joint limits
 (widened to the end poses). `line=True` returns the straight line as the curve
 (what ``posegeo geodesic --line`` writes); the report is still the geodesic's.
 `solver`: 'block-tridiagonal' (posegeo's own Levenberg–Marquardt, the default
-and the CLI's) or 'ceres' (the reference). `max_seconds` > 0 stops the solve
-after that long (status 'time_limit'); with 0 (no limit) a skeleton whose solve
-could run for minutes (docs/limits.md, "Time") is refused.)doc");
+and the CLI's) or 'ceres' (the reference). `max_seconds` > 0 stops the solve after that long
+(status 'time_limit'); with 0 (no limit) a skeleton whose solve could run for
+minutes (docs/limits.md, "Time") is refused. `regularization` ε ≥ 0 adds
+ε·s·Σₙ‖θₙ − θₙ₋₁‖² to the energy (s = the line's E / Σₙ‖Δθₙ‖²), which keeps dofs
+that barely move F (thumbs, toes) near the straight line; length, energy and
+ratio stay those of F alone, and the report's 'regularization_weight' is ε·s.
+0 = the bare energy.)doc");
 
   m.def(
       "straight_line",

@@ -85,13 +85,19 @@ def test_geodesic_curve_and_report(two_bone, rng):
     assert r["energy"] <= r["line_energy"]
     assert r["ratio"] == pytest.approx(r["length"] / r["line_length"], rel=1e-14)
     assert r["length"] == posegeo.distance(two_bone, a, b, metric="geodesic", segments=8)
-    # Interior points are where the energy is stationary: its gradient 2·Jᵀ(2F_n − F_{n−1} − F_{n+1})
-    # is (nearly) 0, far below its size on the straight line the solver started from.
+    # Interior points are where the solver's cost E + w·Σ‖θₙ − θₙ₋₁‖² (w = regularization_weight)
+    # is stationary: its half gradient Jᵀ(2F_n − F_{n−1} − F_{n+1}) + w·(2θₙ − θₙ₋₁ − θₙ₊₁) is
+    # (nearly) 0, far below its size on the straight line the solver started from.
+    w = r["regularization_weight"]
+    assert w > 0
+
     def gradient(c):
         Q = np.array([two_bone_fk(t)[0].ravel() for t in c])
-        return np.array([two_bone.jacobian(c[n]).T @ (2 * Q[n] - Q[n - 1] - Q[n + 1]) for n in range(1, len(c) - 1)])
+        return np.array([two_bone.jacobian(c[n]).T @ (2 * Q[n] - Q[n - 1] - Q[n + 1]) +
+                         w * (2 * c[n] - c[n - 1] - c[n + 1]) for n in range(1, len(c) - 1)])
 
-    assert np.abs(gradient(curve)).max() < 1e-4 * np.abs(gradient(posegeo.straight_line(a, b, 8))).max()
+    # (1.02e-4 here: where the default function tolerance stops this solve)
+    assert np.abs(gradient(curve)).max() < 3e-4 * np.abs(gradient(posegeo.straight_line(a, b, 8))).max()
 
     # Ceres, the reference solver, finds the same minimum (the curve itself is only
     # loosely determined along the energy's flat directions).
@@ -116,6 +122,22 @@ def test_geodesic_time_limit(run16):
         assert r["energy"] <= r["line_energy"]
     with pytest.raises(ValueError, match="max_seconds"):
         posegeo.geodesic(run16.skeleton, a, b, max_seconds=-1.0)
+
+
+def test_geodesic_regularization(run16):
+    # regularization= is GeodesicOptions::regularization: 0 is the bare energy (weight 0), a
+    # larger one pulls the curve towards the line; the report's length stays F's own.
+    a, b = run16.motion.theta[10], run16.motion.theta[120]
+    curve0, r0 = posegeo.geodesic(run16.skeleton, a, b, regularization=0.0)
+    curve1, r1 = posegeo.geodesic(run16.skeleton, a, b)
+    curve3, r3 = posegeo.geodesic(run16.skeleton, a, b, regularization=1e-3)
+    assert r0["regularization_weight"] == 0 and r1["regularization_weight"] > 0
+    assert r1["length"] == pytest.approx(r0["length"], rel=1e-6)
+    assert r3["length"] == pytest.approx(posegeo.curve_length(run16.skeleton, curve3), rel=1e-12)
+    line = posegeo.straight_line(a, b, 10)
+    assert np.abs(curve3 - line).max() < np.abs(curve0 - line).max()
+    with pytest.raises(ValueError, match="regularization"):
+        posegeo.geodesic(run16.skeleton, a, b, regularization=-1.0)
 
 
 def test_geodesic_limits(two_bone):
@@ -257,6 +279,8 @@ def test_distance_matches_cli(cli, run16):
         assert r[k] == pytest.approx(j["geodesic"][k], rel=1e-12), k
     for k in ["iterations", "converged"]:
         assert r[k] == j["geodesic"][k], k
+    assert j["regularization"] == 1e-7
+    assert r["regularization_weight"] == pytest.approx(j["geodesic"]["regularization_weight"], rel=1e-12)
 
 
 def test_distance_options_match_cli(cli, run16):

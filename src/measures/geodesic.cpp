@@ -72,6 +72,8 @@ bool GeodesicOptions::IsValid(std::string* error) const {
     if (!(std::isfinite(value) && value >= 0)) return fail(error, std::string(name) + " must be finite and >= 0");
   if (solver != GeodesicSolver::Ceres && solver != GeodesicSolver::BlockTridiagonal)
     return fail(error, "unknown solver");
+  if (!(std::isfinite(regularization) && regularization >= 0))
+    return fail(error, "regularization must be finite and >= 0");
   return true;
 }
 
@@ -106,8 +108,12 @@ double curve_energy(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& curv
   return e;
 }
 
-Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a_in,
-                  const Eigen::Ref<const Eigen::VectorXd>& b_in, const GeodesicOptions& options) {
+namespace {
+
+// The solve of geodesic() and geodesic_from(): `start` (nullptr = the line).
+Geodesic solve(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a_in,
+               const Eigen::Ref<const Eigen::VectorXd>& b_in, const GeodesicOptions& options,
+               const Eigen::Ref<const RowMatrixXd>* start) {
   // Own aligned copies: Eigen's vectorised reductions may group their sums by the
   // inputs' alignment, so a Ref into some matrix row could give other last bits
   // than the same pose stored elsewhere (seen in the SSE2 build). With copies a
@@ -118,6 +124,13 @@ Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a_
   detail::check_pose(s, a, "pose a");
   detail::check_pose(s, b, "pose b");
   const int N = options.segments;
+  if (start) {
+    if (start->rows() != N + 1 || start->cols() != s.dofs)
+      throw UsageError("geodesic: the start curve is " + std::to_string(start->rows()) + " x " +
+                       std::to_string(start->cols()) + ", expected " + std::to_string(N + 1) + " x " +
+                       std::to_string(s.dofs));
+    if (!start->allFinite()) throw UsageError("geodesic: the start curve has a non-finite angle");
+  }
 
   Geodesic g;
   g.curve = straight_line(a, b, N);
@@ -137,6 +150,14 @@ Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a_
   if (sum.line_energy == 0)
     return finish(true, "converged", "F is the same all along the straight line: nothing to minimise");
 
+  // ε relative to the metric's scale along the pair, E(line) / Σₙ‖Δθ‖²(line).
+  if (options.regularization > 0) {
+    sum.regularization_weight = options.regularization * sum.line_energy / ((b - a).squaredNorm() / N);
+    if (!std::isfinite(sum.regularization_weight)) sum.regularization_weight = 0;  // ‖b − a‖² underflowed
+  }
+  const RowMatrixXd line = g.curve;
+  if (start) g.curve.middleRows(1, N - 1) = start->middleRows(1, N - 1);
+
   // The box of conventions.md, widened by the line itself so that rounding in
   // a + (n/N)(b − a) never puts the start outside it.
   Eigen::VectorXd lower, upper;
@@ -147,8 +168,21 @@ Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a_
       if (std::isnan(lower[k])) lower[k] = -std::numeric_limits<double>::infinity();
       if (std::isnan(upper[k])) upper[k] = std::numeric_limits<double>::infinity();
     }
-    lower = lower.cwiseMin(g.curve.colwise().minCoeff().transpose());
-    upper = upper.cwiseMax(g.curve.colwise().maxCoeff().transpose());
+    lower = lower.cwiseMin(line.colwise().minCoeff().transpose());
+    upper = upper.cwiseMax(line.colwise().maxCoeff().transpose());
+    for (int n = 1; n < N; ++n)  // a warm start is clipped into the box
+      g.curve.row(n) = g.curve.row(n).cwiseMax(lower.transpose()).cwiseMin(upper.transpose());
+  }
+  // A warm start is taken only where it is no worse than the line (the solver's
+  // cost: E plus the regularising term, which the line minimises).
+  if (start) {
+    auto cost = [&](const RowMatrixXd& c, double energy) {
+      if (sum.regularization_weight == 0) return energy;
+      return energy + sum.regularization_weight * (c.bottomRows(N) - c.topRows(N)).squaredNorm();
+    };
+    double start_energy = 0;
+    measure_curve(s, g.curve, nullptr, &start_energy);
+    if (!(cost(g.curve, start_energy) <= cost(line, sum.line_energy))) g.curve = line;
   }
   // The solvers' memory, bounded above (limits.hpp): the Jacobians of every pose
   // (3·joints × dofs each) and five dofs × dofs blocks per interior pose (one
@@ -169,12 +203,13 @@ Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a_
   }
   Eigen::VectorXd F0 = forward_kinematics(s, a), FN = forward_kinematics(s, b);
   detail::GeodesicProblem problem{s,       g.curve, F0, FN, options.limits ? &lower : nullptr,
-                                  options.limits ? &upper : nullptr, options};
-  const auto start = std::chrono::steady_clock::now();
+                                  options.limits ? &upper : nullptr, options,
+                                  sum.regularization_weight};
+  const auto t0 = std::chrono::steady_clock::now();
   detail::GeodesicReport report = options.solver == GeodesicSolver::Ceres
                                       ? detail::solve_geodesic_ceres(problem)
                                       : detail::solve_geodesic_block_tridiagonal(problem);
-  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sum.iterations = report.iterations;
   sum.successful_steps = report.successful_steps;
 
@@ -184,13 +219,26 @@ Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a_
   double length = 0, energy = 0;
   if (g.curve.allFinite()) measure_curve(s, g.curve, &length, &energy);
   if (!g.curve.allFinite() || !(energy <= sum.line_energy)) {
-    g.curve = straight_line(a, b, N);
+    g.curve = line;
     return finish(false, "failed",
                   report.message + " (the solver's curve had more energy than the straight line, which is returned)");
   }
   sum.length = length;
   sum.energy = energy;
   return finish(report.converged, report.status, report.message);
+}
+
+}  // namespace
+
+Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
+                  const Eigen::Ref<const Eigen::VectorXd>& b, const GeodesicOptions& options) {
+  return solve(s, a, b, options, nullptr);
+}
+
+Geodesic geodesic_from(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
+                       const Eigen::Ref<const Eigen::VectorXd>& b, const Eigen::Ref<const RowMatrixXd>& start,
+                       const GeodesicOptions& options) {
+  return solve(s, a, b, options, &start);
 }
 
 }  // namespace posegeo

@@ -14,6 +14,11 @@
 // curve's chords, do not vanish at the solution); a step whose damped Newton
 // matrix is not positive definite falls back to Gauss–Newton.
 // With bounds, the steps are projected-Newton steps (find_active_bounds).
+// The regularising term ε·Σₙ‖θₙ − θₙ₋₁‖² is linear least squares: it adds
+// ε(2θₙ − θₙ₋₁ − θₙ₊₁) to the gradient, 2ε to the diagonal blocks' diagonals and
+// −ε to the off-diagonal blocks' (exact, so Gauss–Newton and Newton alike), and
+// couples no dofs, so the split over subtrees stays. Without it (ε = 0) none of
+// these terms is formed: the same operations, bit for bit, as before it existed.
 // Unbounded Gauss–Newton solves may take up to factor_reuse steps from the last
 // factorisation (the new gradient, the old H + μD: a "chord" step, checked by the
 // same ratio ρ of actual to predicted decrease with the current J): assembling and
@@ -47,7 +52,8 @@ class Solver {
  public:
   explicit Solver(const GeodesicProblem& p)
       : p_(p), s_(p.skeleton), X_(p.curve), N_(static_cast<int>(p.curve.rows()) - 1), K_(N_ - 1),
-        m_(3 * s_.joints()), newton_(p.options.exact_hessian), bounded_(p.lower != nullptr), curvature_(s_) {
+        m_(3 * s_.joints()), newton_(p.options.exact_hessian), bounded_(p.lower != nullptr),
+        regularized_(p.regularization > 0), eps_(p.regularization), curvature_(s_) {
     comps_ = split_at_root(s_);
     for (Component& c : comps_) {
       const int d = static_cast<int>(c.dofs.size());
@@ -84,7 +90,7 @@ class Solver {
     const GeodesicOptions& o = p_.options;
     GeodesicReport r;
     evaluate_derivatives();
-    double cost = cost_of(F_);
+    double cost = cost_of(F_, X_);
     if (gradient_max_norm() <= o.gradient_tolerance) return done(r, "Gradient tolerance reached.");
     const int max_reuse = (bounded_ || newton_) ? 0 : o.factor_reuse;
     double radius = kInitialRadius, decrease_factor = 2.0;
@@ -159,7 +165,7 @@ class Solver {
       double new_cost = cost;
       if (!tiny_step) {
         for (int n = 1; n < N_; ++n) forward_kinematics(s_, candidate_.row(n).transpose(), Fc_[n]);
-        new_cost = cost_of(Fc_);
+        new_cost = cost_of(Fc_, candidate_);
       }
       const double change = cost - new_cost;
       const bool small_change = std::isfinite(new_cost) && std::abs(change) <= o.function_tolerance * cost;
@@ -199,10 +205,12 @@ class Solver {
     return r;
   }
 
-  // ½ Σₙ ‖F(θₙ₋₁) − F(θₙ)‖² (Ceres' cost: half the energy).
-  double cost_of(const std::vector<Eigen::VectorXd>& F) const {
+  // ½ Σₙ ‖F(θₙ₋₁) − F(θₙ)‖² [+ ½ε Σₙ ‖θₙ − θₙ₋₁‖²] (Ceres' cost: half the energy).
+  double cost_of(const std::vector<Eigen::VectorXd>& F, const RowMatrixXd& X) const {
     double e = 0;
     for (int n = 1; n <= N_; ++n) e += (F[n - 1] - F[n]).squaredNorm();
+    if (regularized_)
+      for (int n = 1; n <= N_; ++n) e += eps_ * (X.row(n - 1) - X.row(n)).squaredNorm();
     return 0.5 * e;
   }
 
@@ -224,6 +232,11 @@ class Solver {
           g.out.noalias() = g.J[n - 1].transpose() * g.u;
           for (std::size_t a = 0; a < g.local.size(); ++a) c.g[n - 1][g.local[a]] += g.out[a];
         }
+        if (regularized_)
+          for (std::size_t q = 0; q < c.dofs.size(); ++q) {
+            const int k = c.dofs[q];
+            c.g[n - 1][q] += eps_ * (2 * X_(n, k) - X_(n - 1, k) - X_(n + 1, k));
+          }
       }
       if (newton_) {
         curvature_.compute(X_.row(n).transpose(), F_[n], w_, Sfull_);
@@ -252,6 +265,11 @@ class Solver {
               for (int a = 0; a < n; ++a) c.B[i](lc[a], lc[b]) -= g.product(a, b);
           }
         }
+        if (regularized_)
+          for (std::size_t q = 0; q < c.dofs.size(); ++q) {
+            c.A[i](q, q) += 2 * eps_;
+            if (i + 1 < K_) c.B[i](q, q) -= eps_;
+          }
       }
     }
     assembled_ = true;
@@ -442,6 +460,13 @@ class Solver {
         for (std::size_t a = 0; a < g.local.size(); ++a) c.Hv[i][g.local[a]] += g.out[a];
       }
       if (with_curvature) c.Hv[i].noalias() += c.S[i].selfadjointView<Eigen::Lower>() * v[i];
+      if (regularized_)
+        for (std::size_t q = 0; q < c.dofs.size(); ++q) {
+          double d = 2 * v[i][q];
+          if (i > 0) d -= v[i - 1][q];
+          if (i + 1 < K_) d -= v[i + 1][q];
+          c.Hv[i][q] += eps_ * d;
+        }
     }
   }
 
@@ -472,6 +497,12 @@ class Solver {
         quad += g.Jx[0].squaredNorm() + g.Jx[K_ - 1].squaredNorm();
         for (int i = 1; i < K_; ++i) quad += (g.Jx[i - 1] - g.Jx[i]).squaredNorm();
       }
+      if (regularized_)  // ε Σₙ ‖δₙ₋₁ − δₙ‖² over the segments, δ₀ = δ_N = 0
+        for (std::size_t q = 0; q < c.dofs.size(); ++q) {
+          double sq = c.x[0][q] * c.x[0][q] + c.x[K_ - 1][q] * c.x[K_ - 1][q];
+          for (int i = 1; i < K_; ++i) sq += (c.x[i - 1][q] - c.x[i][q]) * (c.x[i - 1][q] - c.x[i][q]);
+          quad += eps_ * sq;
+        }
     }
     return -(lin + 0.5 * quad);
   }
@@ -480,7 +511,8 @@ class Solver {
   const Skeleton& s_;
   RowMatrixXd& X_;
   const int N_, K_, m_;
-  const bool newton_, bounded_;
+  const bool newton_, bounded_, regularized_;
+  const double eps_;  // ε of the regularising term (0: none)
   CurvatureTerm curvature_;
   std::vector<Component> comps_;
   std::vector<Eigen::VectorXd> F_, Fc_;

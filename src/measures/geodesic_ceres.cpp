@@ -2,7 +2,8 @@
 // interior poses it touches (the ends are constants, not parameter blocks), with
 // the analytic Jacobian blocks +J(θₙ₋₁) and −J(θₙ). Every interior pose sits in
 // two blocks, so an EvaluationCallback computes each pose's F and J once per
-// evaluation point and the blocks only copy them.
+// evaluation point and the blocks only copy them. The regularising term is one
+// more (linear) residual block per segment, √ε(θₙ₋₁ − θₙ).
 #include <ceres/ceres.h>
 
 #include <algorithm>
@@ -88,6 +89,40 @@ class SegmentCost final : public ceres::CostFunction {
   std::vector<int> blocks_;
 };
 
+// r = √ε(θₙ₋₁ − θₙ) (dofs residuals), with the ends as constants.
+class StepCost final : public ceres::CostFunction {
+ public:
+  StepCost(double sqrt_eps, const double* first, const double* last, int n, int N, int d)
+      : sqrt_eps_(sqrt_eps), first_(first), last_(last), from_(n - 1 >= 1), to_(n <= N - 1) {
+    set_num_residuals(d);
+    if (from_) mutable_parameter_block_sizes()->push_back(d);
+    if (to_) mutable_parameter_block_sizes()->push_back(d);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const int d = num_residuals();
+    int k = 0;
+    const double* prev = from_ ? parameters[k++] : first_;
+    const double* next = to_ ? parameters[k] : last_;
+    for (int q = 0; q < d; ++q) residuals[q] = sqrt_eps_ * (prev[q] - next[q]);
+    if (jacobians) {
+      for (int b = 0; b < (from_ ? 1 : 0) + (to_ ? 1 : 0); ++b) {
+        if (!jacobians[b]) continue;
+        const double sign = (from_ && b == 0) ? 1.0 : -1.0;
+        RowMajorMap out(jacobians[b], d, d);
+        out.setZero();
+        for (int q = 0; q < d; ++q) out(q, q) = sign * sqrt_eps_;
+      }
+    }
+    return true;
+  }
+
+ private:
+  double sqrt_eps_;
+  const double *first_, *last_;
+  bool from_, to_;
+};
+
 ceres::LinearSolverType linear_solver(CeresLinearSolver choice) {
   switch (choice) {
     case CeresLinearSolver::DenseNormalCholesky: return ceres::DENSE_NORMAL_CHOLESKY;
@@ -125,6 +160,16 @@ GeodesicReport solve_geodesic_ceres(const GeodesicProblem& p) {
     if (n <= N - 1) blocks.push_back(curve.row(n).data());
     problem.AddResidualBlock(new SegmentCost(cache, n, N, s.dofs), nullptr, blocks);
   }
+  // The ends' own copies: Ceres writes the parameter blocks, never these.
+  const Eigen::VectorXd first = curve.row(0).transpose(), last = curve.row(N).transpose();
+  if (p.regularization > 0)
+    for (int n = 1; n <= N; ++n) {
+      std::vector<double*> blocks;
+      if (n - 1 >= 1) blocks.push_back(curve.row(n - 1).data());
+      if (n <= N - 1) blocks.push_back(curve.row(n).data());
+      problem.AddResidualBlock(new StepCost(std::sqrt(p.regularization), first.data(), last.data(), n, N, s.dofs),
+                               nullptr, blocks);
+    }
   if (p.lower && p.upper) {
     for (int n = 1; n < N; ++n) {
       double* x = curve.row(n).data();

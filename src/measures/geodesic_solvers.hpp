@@ -1,6 +1,7 @@
 #pragma once
 // Private to src/measures: the two minimisers of the discrete energy
-// E(θ₁…θ_{N−1}) = Σₙ ‖F(θₙ₋₁) − F(θₙ)‖² (θ₀, θ_N fixed). geodesic.cpp checks the
+// E(θ₁…θ_{N−1}) = Σₙ ‖F(θₙ₋₁) − F(θₙ)‖² (θ₀, θ_N fixed), plus the optional
+// regularising term ε·Σₙ‖θₙ − θₙ₋₁‖². geodesic.cpp checks the
 // arguments, builds the straight line, calls one of them and guards the result.
 #include <Eigen/Core>
 #include <string>
@@ -19,6 +20,8 @@ struct GeodesicProblem {
   const Eigen::VectorXd* lower;  // per-dof box of the interior points; nullptr = none
   const Eigen::VectorXd* upper;
   const GeodesicOptions& options;
+  // ε of the term ε·Σₙ‖θₙ − θₙ₋₁‖² (geodesic.hpp); 0 = no term.
+  double regularization = 0;
 };
 
 struct GeodesicReport {
