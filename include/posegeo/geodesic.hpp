@@ -21,19 +21,23 @@ namespace posegeo {
 // Cholesky) or posegeo's own Levenberg–Marquardt on the block-tridiagonal normal
 // equations (Ceres' radius rule and stopping tests, about 20 times faster on
 // CMU pairs; bench/geodesic_bench.cpp). Both reach the same E to ~1e-9.
-enum class GeodesicSolver { Ceres, BlockTridiagonal };
+// GradientDescent: projected gradient descent with Armijo backtracking from the
+// same start, the same energy and tolerances; a first-order reference for
+// what a given effort (max_iterations) reaches, far slower to converge.
+enum class GeodesicSolver { Ceres, BlockTridiagonal, GradientDescent };
 // The linear solver Ceres uses for each step (Auto: sparse normal Cholesky when
 // Ceres has a sparse library, else dense normal Cholesky).
 enum class CeresLinearSolver { Auto, DenseNormalCholesky, DenseQR, SparseNormalCholesky };
 
-// "ceres", "block-tridiagonal"; parse throws UsageError listing both.
+// "ceres", "block-tridiagonal", "gradient-descent"; parse throws UsageError listing them.
 std::string_view geodesic_solver_name(GeodesicSolver solver);
 GeodesicSolver parse_geodesic_solver(std::string_view name);
 
 struct GeodesicOptions {
   int segments = 10;          // N ≥ 1 (at most 10000)
   bool limits = false;        // interior points inside [min(lo,θ₀,θ_N), max(hi,θ₀,θ_N)] per dof
-  // Trust-region steps, rejected and reused-factor ones included. Typical pairs take
+  // Trust-region steps, rejected and reused-factor ones included (GradientDescent:
+  // accepted steps, each with its line search). Typical trust-region solves take
   // 5–20; 1 in 300 pairs of different persons' frames took 200–220 (so 200 cut it
   // short), and an unconverged solve still returns its lower-energy curve.
   int max_iterations = 500;

@@ -238,7 +238,8 @@ def geodesic(
     regularization: float = 1e-07,
 ) -> tuple[FloatArray, dict[str, Union[float, int, bool, str]]]:
     """(curve (segments+1, dofs), report with length, line_length, ratio, energy, iterations,
-    converged, seconds, status, regularization_weight, ...)."""
+    converged, seconds, status, regularization_weight, ...). solver: 'block-tridiagonal', 'ceres' or
+    'gradient-descent'."""
 def straight_line(a: ArrayLike, b: ArrayLike, segments: int = 10) -> FloatArray: ...
 def curve_length(skeleton: Skeleton, curve: ArrayLike) -> float: ...
 def curve_energy(skeleton: Skeleton, curve: ArrayLike) -> float: ...

@@ -213,7 +213,9 @@ successful_steps, message, segments, curve, regularization_weight). `limits` kee
 (widened to the end poses). `line=True` returns the straight line as the curve
 (what ``posegeo geodesic --line`` writes); the report is still the geodesic's.
 `solver`: 'block-tridiagonal' (posegeo's own Levenberg–Marquardt, the default
-and the CLI's) or 'ceres' (the reference). `max_seconds` > 0 stops the solve after that long
+and the CLI's), 'ceres' (the reference) or 'gradient-descent' (projected
+gradient descent with Armijo backtracking: with `max_iterations` = k, what k
+first-order steps reach). `max_seconds` > 0 stops the solve after that long
 (status 'time_limit'); with 0 (no limit) a skeleton whose solve could run for
 minutes (docs/limits.md, "Time") is refused. `regularization` ε ≥ 0 adds
 ε·s·Σₙ‖θₙ − θₙ₋₁‖² to the energy (s = the line's E / Σₙ‖Δθₙ‖²), which keeps dofs

@@ -124,7 +124,7 @@ def test_geodesic_time_limit(run16):
         posegeo.geodesic(run16.skeleton, a, b, max_seconds=-1.0)
 
 
-def test_geodesic_regularization(run16):
+def test_geodesic_regularization_and_gradient_descent(run16):
     # regularization= is GeodesicOptions::regularization: 0 is the bare energy (weight 0), a
     # larger one pulls the curve towards the line; the report's length stays F's own.
     a, b = run16.motion.theta[10], run16.motion.theta[120]
@@ -138,6 +138,12 @@ def test_geodesic_regularization(run16):
     assert np.abs(curve3 - line).max() < np.abs(curve0 - line).max()
     with pytest.raises(ValueError, match="regularization"):
         posegeo.geodesic(run16.skeleton, a, b, regularization=-1.0)
+    # gradient-descent: k steps, each lowering E, from the same line.
+    energies = [posegeo.geodesic(run16.skeleton, a, b, solver="gradient-descent", max_iterations=k)[1]["energy"]
+                for k in (5, 10, 20)]
+    assert r0["line_energy"] > energies[0] > energies[1] > energies[2] > r0["energy"]
+    _, r = posegeo.geodesic(run16.skeleton, a, b, solver="gradient-descent", max_iterations=5)
+    assert r["status"] == "max_iterations" and r["iterations"] == 5
 
 
 def test_geodesic_limits(two_bone):

@@ -48,14 +48,16 @@ std::string_view geodesic_solver_name(GeodesicSolver solver) {
   switch (solver) {
     case GeodesicSolver::Ceres: return "ceres";
     case GeodesicSolver::BlockTridiagonal: return "block-tridiagonal";
+    case GeodesicSolver::GradientDescent: return "gradient-descent";
   }
   return "unknown";
 }
 
 GeodesicSolver parse_geodesic_solver(std::string_view name) {
-  for (GeodesicSolver s : {GeodesicSolver::Ceres, GeodesicSolver::BlockTridiagonal})
+  for (GeodesicSolver s : {GeodesicSolver::Ceres, GeodesicSolver::BlockTridiagonal, GeodesicSolver::GradientDescent})
     if (name == geodesic_solver_name(s)) return s;
-  throw UsageError("unknown geodesic solver '" + std::string(name) + "' (expected ceres or block-tridiagonal)");
+  throw UsageError("unknown geodesic solver '" + std::string(name) +
+                   "' (expected ceres, block-tridiagonal or gradient-descent)");
 }
 
 bool GeodesicOptions::IsValid(std::string* error) const {
@@ -70,7 +72,8 @@ bool GeodesicOptions::IsValid(std::string* error) const {
                                                        {"parameter_tolerance", parameter_tolerance}};
   for (const auto& [name, value] : tolerances)
     if (!(std::isfinite(value) && value >= 0)) return fail(error, std::string(name) + " must be finite and >= 0");
-  if (solver != GeodesicSolver::Ceres && solver != GeodesicSolver::BlockTridiagonal)
+  if (solver != GeodesicSolver::Ceres && solver != GeodesicSolver::BlockTridiagonal &&
+      solver != GeodesicSolver::GradientDescent)
     return fail(error, "unknown solver");
   if (!(std::isfinite(regularization) && regularization >= 0))
     return fail(error, "regularization must be finite and >= 0");
@@ -206,8 +209,9 @@ Geodesic solve(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a_in,
                                   options.limits ? &upper : nullptr, options,
                                   sum.regularization_weight};
   const auto t0 = std::chrono::steady_clock::now();
-  detail::GeodesicReport report = options.solver == GeodesicSolver::Ceres
-                                      ? detail::solve_geodesic_ceres(problem)
+  detail::GeodesicReport report = options.solver == GeodesicSolver::Ceres ? detail::solve_geodesic_ceres(problem)
+                                  : options.solver == GeodesicSolver::GradientDescent
+                                      ? detail::solve_geodesic_gradient_descent(problem)
                                       : detail::solve_geodesic_block_tridiagonal(problem);
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sum.iterations = report.iterations;

@@ -1,5 +1,5 @@
 #pragma once
-// Private to src/measures: the two minimisers of the discrete energy
+// Private to src/measures: the three minimisers of the discrete energy
 // E(θ₁…θ_{N−1}) = Σₙ ‖F(θₙ₋₁) − F(θₙ)‖² (θ₀, θ_N fixed), plus the optional
 // regularising term ε·Σₙ‖θₙ − θₙ₋₁‖². geodesic.cpp checks the
 // arguments, builds the straight line, calls one of them and guards the result.
@@ -35,5 +35,6 @@ struct GeodesicReport {
 // Both need N ≥ 2 (at least one interior pose) and a start inside the box.
 GeodesicReport solve_geodesic_ceres(const GeodesicProblem& problem);
 GeodesicReport solve_geodesic_block_tridiagonal(const GeodesicProblem& problem);
+GeodesicReport solve_geodesic_gradient_descent(const GeodesicProblem& problem);
 
 }  // namespace posegeo::detail

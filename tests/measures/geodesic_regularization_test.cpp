@@ -121,7 +121,8 @@ TEST(GeodesicRegularization, ADofThatMovesNothingIsHeldOnTheLine) {
   const RowMatrixXd line = straight_line(a, b, 10);
   RowMatrixXd start = line;
   for (int n = 1; n < 10; ++n) start(n, 2) += 0.7 * std::sin(M_PI * n / 10);
-  for (GeodesicSolver solver : {GeodesicSolver::BlockTridiagonal, GeodesicSolver::Ceres}) {
+  for (GeodesicSolver solver :
+       {GeodesicSolver::BlockTridiagonal, GeodesicSolver::Ceres, GeodesicSolver::GradientDescent}) {
     SCOPED_TRACE(std::string(geodesic_solver_name(solver)));
     GeodesicOptions bare = with(solver, 0, true), held = with(solver, 1e-3, true);
     bare.max_iterations = held.max_iterations = 5000;

@@ -16,6 +16,9 @@ namespace {
 
 using namespace numerics;
 
+const GeodesicSolver kSolvers[] = {GeodesicSolver::BlockTridiagonal, GeodesicSolver::Ceres,
+                                   GeodesicSolver::GradientDescent};
+
 TEST(MeasureNumerics, IdenticalPosesGiveExactlyZeroForEveryMeasure) {
   std::mt19937_64 rng(11);
   for (const Skeleton& s : skeletons()) {
@@ -106,8 +109,10 @@ TEST(MeasureNumerics, SpheresIgnoreZeroLengthBones) {
 
 // ---------------------------------------------------------------------------
 
+// The trust-region solvers stop within 200 steps here; gradient descent may use its whole budget.
 void expect_clear_finite(const Skeleton& s, const Geodesic& g, const Eigen::VectorXd& a, const Eigen::VectorXd& b,
-                         int N) {
+                         const GeodesicOptions& o) {
+  const int N = o.segments;
   const GeodesicSummary& m = g.summary;
   EXPECT_TRUE(m.status == "converged" || m.status == "max_iterations" || m.status == "identical_poses")
       << "status '" << m.status << "': " << m.message;
@@ -120,7 +125,7 @@ void expect_clear_finite(const Skeleton& s, const Geodesic& g, const Eigen::Vect
     EXPECT_TRUE(std::isfinite(v)) << m.status;
   EXPECT_LE(m.energy, m.line_energy);
   EXPECT_NEAR(m.length, curve_length(s, g.curve), 1e-12 * (1 + m.length));
-  EXPECT_LE(m.iterations, 200);
+  EXPECT_LE(m.iterations, o.solver == GeodesicSolver::GradientDescent ? o.max_iterations : 200);
 }
 
 TEST(MeasureNumerics, GeodesicOnAnAllZeroLengthSkeletonStopsAtOnce) {
@@ -130,12 +135,12 @@ TEST(MeasureNumerics, GeodesicOnAnAllZeroLengthSkeletonStopsAtOnce) {
                                {"r", 1, {0, 0, 0}, 0.0, {0, 0, 0}, XYZ, {A::Y}}});
   const Eigen::VectorXd a = Eigen::VectorXd::LinSpaced(flat.dofs, -1, 2), b = Eigen::VectorXd::Constant(flat.dofs, 3);
   EXPECT_TRUE(jacobian(flat, a).isZero(0));
-  for (GeodesicSolver solver : {GeodesicSolver::BlockTridiagonal, GeodesicSolver::Ceres}) {
+  for (GeodesicSolver solver : kSolvers) {
     SCOPED_TRACE(std::string(geodesic_solver_name(solver)));
     GeodesicOptions o;
     o.solver = solver;
     const Geodesic g = geodesic(flat, a, b, o);
-    expect_clear_finite(flat, g, a, b, o.segments);
+    expect_clear_finite(flat, g, a, b, o);
     EXPECT_EQ(g.summary.status, "converged");
     EXPECT_EQ(g.summary.length, 0.0);
     EXPECT_EQ(g.summary.ratio, 1.0);
@@ -156,14 +161,14 @@ TEST(MeasureNumerics, GeodesicWithZeroJacobianColumnsConverges) {
   const Eigen::VectorXd a = random_pose(s.dofs, rng, 1.5), b = random_pose(s.dofs, rng, 1.5);
   const Eigen::MatrixXd J = jacobian(s, a);
   for (int k : dead) EXPECT_TRUE(J.col(k).isZero(0)) << "dof " << k;
-  for (GeodesicSolver solver : {GeodesicSolver::BlockTridiagonal, GeodesicSolver::Ceres}) {
+  for (GeodesicSolver solver : kSolvers) {
     for (bool limits : {false, true}) {
       SCOPED_TRACE(std::string(geodesic_solver_name(solver)) + (limits ? " with limits" : ""));
       GeodesicOptions o;
       o.solver = solver;
       o.limits = limits;
       const Geodesic g = geodesic(s, a, b, o);
-      expect_clear_finite(s, g, a, b, o.segments);
+      expect_clear_finite(s, g, a, b, o);
       EXPECT_LT(g.summary.energy, g.summary.line_energy);
       // Nothing pulls the dead dofs off the straight line.
       const RowMatrixXd line = straight_line(a, b, o.segments);
@@ -173,11 +178,11 @@ TEST(MeasureNumerics, GeodesicWithZeroJacobianColumnsConverges) {
   // End poses that differ only in dead dofs: F is the same all along the line.
   Eigen::VectorXd c = a;
   for (int k : dead) c[k] += 2.0;
-  for (GeodesicSolver solver : {GeodesicSolver::BlockTridiagonal, GeodesicSolver::Ceres}) {
+  for (GeodesicSolver solver : kSolvers) {
     GeodesicOptions o;
     o.solver = solver;
     const Geodesic g = geodesic(s, a, c, o);
-    expect_clear_finite(s, g, a, c, o.segments);
+    expect_clear_finite(s, g, a, c, o);
     EXPECT_EQ(g.summary.status, "converged") << g.summary.message;
     EXPECT_EQ(g.summary.length, 0.0);
   }
@@ -190,13 +195,13 @@ TEST(MeasureNumerics, GeodesicThroughGimbalLockIsFinite) {
   Eigen::VectorXd a(6), b(6);
   a << 0.5, kPi / 2, -0.5, 0, kPi / 2, 0;  // both bones locked at the start
   b << -0.5, kPi / 2, 0.5, 1, -kPi / 2, 1;
-  for (GeodesicSolver solver : {GeodesicSolver::BlockTridiagonal, GeodesicSolver::Ceres}) {
+  for (GeodesicSolver solver : kSolvers) {
     SCOPED_TRACE(std::string(geodesic_solver_name(solver)));
     GeodesicOptions o;
     o.solver = solver;
     o.segments = 12;
     const Geodesic g = geodesic(s, a, b, o);
-    expect_clear_finite(s, g, a, b, o.segments);
+    expect_clear_finite(s, g, a, b, o);
   }
 }
 
