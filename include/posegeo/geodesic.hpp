@@ -115,8 +115,9 @@ Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
 // (PairwiseOptions::geodesic_warm_start). A start whose cost (E plus the
 // regularising term) is above the line's is replaced by the line, so an
 // unrelated curve costs nothing. line_length, ratio and the never-more-energy-
-// than-the-line guarantee still refer to the line. The result depends on the
-// start to the solver's tolerance: geodesic()'s bits only from the line.
+// than-the-line guarantee still refer to the line. E is not convex: another
+// start may end in another local minimum (on CMU pairs up to 3e-3 relative in
+// length, docs/limits.md); geodesic()'s bits only from the line itself.
 Geodesic geodesic_from(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
                        const Eigen::Ref<const Eigen::VectorXd>& b, const Eigen::Ref<const RowMatrixXd>& start,
                        const GeodesicOptions& options = {});

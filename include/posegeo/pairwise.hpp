@@ -5,7 +5,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "posegeo/geodesic.hpp"
@@ -22,6 +24,19 @@ struct PairwiseOptions {
   // The solver settings of Metric::Geodesic; its segments and limits are the two above.
   GeodesicOptions geodesic;
   int threads = 0;      // thread_count(threads) (threads.hpp): 0 = $OMP_NUM_THREADS, else all cores
+  // Metric::Geodesic, opt-in (default off: every entry is distance()'s bits):
+  // each output row is one task whose pairs are solved in column order from the
+  // row's pose, pair (r, c) started from pair (r, c − 1)'s curve shifted to the
+  // new end, θₙ + (n/N)(θ_c − θ_{c−1}) (geodesic_from): about 30 % fewer steps
+  // where columns are consecutive frames. A warm start may end in another local
+  // minimum of E than the line does, so entries differ from distance()'s (on the
+  // §3 frames: median 3e-9, up to 3e-3 relative; docs/limits.md); still the
+  // same bits for any thread count. Not with PairDistances or
+  // pairwise_block_into (UsageError).
+  bool geodesic_warm_start = false;
+  // Metric::Geodesic: when set, receives the count of each solve's status
+  // (GeodesicSummary::status) over the matrix, every distinct pair once.
+  std::map<std::string, long>* geodesic_status_counts = nullptr;
   // Called now and then from one thread with (pairs done, pairs in all): from the
   // calling thread, first (0, all), then at most every 0.1 s between blocks of
   // work, last (all, all). An exception it throws stops the computation and

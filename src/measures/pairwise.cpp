@@ -48,12 +48,13 @@ void compute(const Skeleton& s, const detail::Rows& a, const detail::Rows* b, Ei
     }
     case Metric::Spheres: detail::spheres_distances(s, a, b, run); return;
     case Metric::GeodesicApprox: detail::line_distances(s, a, b, o.segments, run); return;
-    case Metric::Geodesic: detail::geodesic_distances(s, a, b, [&] {
-        GeodesicOptions g = o.geodesic;
-        g.segments = o.segments;
-        g.limits = o.limits;
-        return g;
-      }(), run); return;
+    case Metric::Geodesic: {
+      GeodesicOptions g = o.geodesic;
+      g.segments = o.segments;
+      g.limits = o.limits;
+      detail::geodesic_distances(s, a, b, g, {o.geodesic_warm_start, o.geodesic_status_counts}, run);
+      return;
+    }
   }
   throw UsageError("unknown metric");
 }
@@ -89,9 +90,13 @@ PairDistances::PairDistances(const Skeleton& s, const Eigen::Ref<const RowMatrix
                              const Eigen::Ref<const RowMatrixXd>& b, const PairwiseOptions& options)
     : impl_(new Impl{s, a, b, options, nullptr}) {
   check_options(options);
+  // A pair's value would depend on the pairs evaluated before it.
+  if (options.geodesic_warm_start && options.metric == Metric::Geodesic)
+    throw UsageError("PairDistances: geodesic_warm_start is for whole matrices only");
   detail::check_poses(s, a, "poses a");
   detail::check_poses(s, b, "poses b");
   impl_->o.threads = 1;
+  impl_->o.geodesic_status_counts = nullptr;
   impl_->o.progress = {};
   if (options.metric == Metric::GeodesicApprox) impl_->line = detail::make_line_pair_tables(s, a, b);
 }

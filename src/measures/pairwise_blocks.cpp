@@ -40,6 +40,9 @@ void pairwise_block_into(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>&
                      std::to_string(b.rows) + " × " + std::to_string(b.cols) +
                      " is not a block on or above the diagonal of a " + std::to_string(n) + " × " +
                      std::to_string(n) + " matrix");
+  // A warm-started row's values depend on where the row starts: not the whole matrix's bits.
+  if (options.geodesic_warm_start && options.metric == Metric::Geodesic)
+    throw UsageError("pairwise_block_into: geodesic_warm_start is for whole matrices only");
   if (b.row0 == b.col0)
     pairwise_distances_into(s, thetas.middleRows(b.row0, b.rows), out, options);
   else

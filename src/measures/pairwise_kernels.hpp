@@ -6,6 +6,8 @@
 // of `a`: the pairs r < c are computed once and mirrored, the diagonal is 0.
 // Inputs are checked by the caller (pairwise.cpp).
 #include <Eigen/Core>
+#include <map>
+#include <string>
 
 #include "pairwise_parallel.hpp"
 #include "posegeo/motion.hpp"
@@ -33,9 +35,15 @@ void spheres_distances(const Skeleton& s, const Rows& a, const Rows* b, const Ke
 void line_distances(const Skeleton& s, const Rows& a, const Rows* b, int segments,
                     const KernelRun& run);
 
-// geodesic (geodesic.hpp) per pair.
+// geodesic (geodesic.hpp) per pair: cold (each pair from the line, distance()'s
+// bits) or warm-started along each row (PairwiseOptions::geodesic_warm_start);
+// status_counts, if set, receives the count of every status.
+struct GeodesicMatrixRun {
+  bool warm_start = false;
+  std::map<std::string, long>* status_counts = nullptr;
+};
 void geodesic_distances(const Skeleton& s, const Rows& a, const Rows* b, const GeodesicOptions& options,
-                        const KernelRun& run);
+                        const GeodesicMatrixRun& how, const KernelRun& run);
 
 // The pose a pair's line starts from: the lexicographically smaller θ, so a
 // pair's value does not depend on its order (exact symmetry, and cross equals

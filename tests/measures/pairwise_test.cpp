@@ -8,11 +8,13 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -390,6 +392,58 @@ TEST(Pairwise, GeodesicMatchesTheSolver) {
   EXPECT_TRUE((pairwise_distances(cmu16(), t, o).array() == D.array()).all());
   const Eigen::MatrixXd C = cross_distances(cmu16(), t.topRows(2), t.bottomRows(3), o);
   EXPECT_TRUE((C.array() == D.topRightCorner(2, 3).array()).all());
+}
+
+// Warm-started rows (PairwiseOptions::geodesic_warm_start) on consecutive
+// frames of two trials: within the stated tolerance of the cold matrix, exactly
+// symmetric, the same bits for any thread count; the status counts cover every
+// distinct pair once.
+TEST(Pairwise, GeodesicWarmStartAgreesWithColdSolves) {
+  RowMatrixXd t(14, cmu16().dofs);
+  t << cmu_frames("16_35", 10, 7), cmu_frames("16_15", 10, 7);
+  PairwiseOptions o;
+  o.metric = Metric::Geodesic;
+  o.threads = 2;
+  std::map<std::string, long> cold_counts, warm_counts;
+  o.geodesic_status_counts = &cold_counts;
+  const Eigen::MatrixXd C = pairwise_distances(cmu16(), t, o);
+  o.geodesic_warm_start = true;
+  o.geodesic_status_counts = &warm_counts;
+  const Eigen::MatrixXd W = pairwise_distances(cmu16(), t, o);
+  EXPECT_TRUE((W.array() == W.transpose().array()).all());
+  EXPECT_TRUE((W.diagonal().array() == 0).all());
+  // A warm start may settle in another local minimum of E than the line does
+  // (tight solves from both starts differ as much, in both directions): here up
+  // to 9e-4, on the §3 frames up to 1.2e-3 (docs/limits.md); most pairs agree to
+  // the solver's tolerance.
+  std::vector<double> rel;
+  for (int j = 0; j < t.rows(); ++j)
+    for (int i = 0; i < j; ++i) rel.push_back(std::abs(W(i, j) - C(i, j)) / C(i, j));
+  std::sort(rel.begin(), rel.end());
+  EXPECT_LT(rel.back(), 2e-3);
+  EXPECT_LT(rel[rel.size() / 2], 1e-7);
+  EXPECT_FALSE((W.array() == C.array()).all());  // the warm start did change the solves
+  for (const auto* counts : {&cold_counts, &warm_counts}) {
+    long all = 0;
+    for (const auto& [status, n] : *counts) all += n;
+    EXPECT_EQ(all, 14 * 13 / 2);
+    EXPECT_EQ(counts->count("converged") ? counts->at("converged") : 0, all);
+  }
+  for (int threads : {1, 7}) {
+    o.threads = threads;
+    std::map<std::string, long> again;
+    o.geodesic_status_counts = &again;
+    EXPECT_TRUE((pairwise_distances(cmu16(), t, o).array() == W.array()).all()) << threads;
+    EXPECT_EQ(again, warm_counts);
+  }
+  o.geodesic_status_counts = nullptr;
+  // A cross matrix's row is the same chain of solves as the symmetric row over the same columns.
+  const Eigen::MatrixXd X = cross_distances(cmu16(), t.topRows(1), t.bottomRows(13), o);
+  EXPECT_TRUE((X.array() == W.topRightCorner(1, 13).array()).all());
+  // Per-pair callers cannot warm-start: a pair's value would depend on the pairs before it.
+  EXPECT_THROW(PairDistances(cmu16(), t, t, o), UsageError);
+  Eigen::MatrixXd block(4, 4);
+  EXPECT_THROW(pairwise_block_into(cmu16(), t, MatrixBlock{0, 4, 4, 4}, block, o), UsageError);
 }
 
 std::string temp_dir() {
