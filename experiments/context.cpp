@@ -69,6 +69,10 @@ PairwiseOptions Context::pairwise(Metric m, bool with_progress) const {
   p.metric = m;
   p.segments = 10;
   p.threads = threads;
+  if (m == Metric::Geodesic) {
+    p.geodesic_warm_start = geodesic_warm_start;
+    p.geodesic_status_counts = geodesic_status_counts;
+  }
   if (with_progress && options.progress) {
     // About every 10 %, so an exact-geodesic matrix shows it is alive.
     auto last = std::make_shared<int>(-1);

@@ -58,6 +58,12 @@ struct Context {
   std::string reference_asf;        // relative path of the reference skeleton
   const Skeleton* reference = nullptr;
   std::string figures_data_dir;     // OUT/figures-data
+  // Exact-geodesic matrices (--exact): rows warm-started (PairwiseOptions::
+  // geodesic_warm_start) and, when set, every solve's status counted and the
+  // matrices' wall time added here.
+  bool geodesic_warm_start = false;
+  std::map<std::string, long>* geodesic_status_counts = nullptr;
+  double* geodesic_seconds = nullptr;
 
   void say(const std::string& line) const;
   PairwiseOptions pairwise(Metric m, bool with_progress = false) const;

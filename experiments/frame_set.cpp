@@ -1,5 +1,7 @@
 #include "frame_set.hpp"
 
+#include <chrono>
+
 #include "posegeo/pairwise.hpp"
 #include "posegeo/pose_set.hpp"
 
@@ -72,7 +74,9 @@ Matrices distance_matrices(const Context& ctx, const FrameSet& set, const std::v
   Matrices out;
   for (Metric m : metrics) {
     // The exact geodesic takes long: show progress within it.
+    const auto t = std::chrono::steady_clock::now();
     out[m] = pairwise_distances(*ctx.reference, set.theta, ctx.pairwise(m, m == Metric::Geodesic));
+    if (m == Metric::Geodesic && ctx.geodesic_seconds) *ctx.geodesic_seconds += seconds_since(t);
   }
   return out;
 }

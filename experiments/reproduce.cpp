@@ -54,7 +54,7 @@ std::string reproduce(const ReproduceOptions& options) {
   nlohmann::json results;
   results["seed"] = options.seed;
   results["quick"] = options.quick;
-  results["exact"] = options.exact;
+  results["exact"] = {{"enabled", options.exact}};
   results["threads"] = ctx.threads;
   results["paper"] = "Hauberg & Pedersen, Spatial measures between human poses for classification and "
                      "understanding, AMDO 2012";
@@ -151,13 +151,33 @@ std::string reproduce(const ReproduceOptions& options) {
         step("classification_draws", "[5b] classification over 300 draws of the trials (paper 3.3, not in the paper)",
              [&] { return experiments::run_classification_draws(ctx, 300); });
   if (options.exact) {
-    // One exact solve between frames of different trials takes about 5 ms: all
-    // 170,000 pairs of the 12 Hz frames would take about 7 minutes on 2 cores, so
-    // all five measures are compared on the same trials at 6 Hz (about 2 minutes).
-    auto [cls, clu] = walk_run(main_sel, "_exact", "[4b] the same trials with the exact geodesic (--exact)",
-                               options.quick ? 1 : 6, all_metrics());
+    // All five measures on the same frames as [4/7], 12 Hz: about 172,000 exact
+    // solves, about 5 ms each from the line between frames of different trials.
+    // Each matrix row warm-starts its solves from the neighbouring pair's curve
+    // (PairwiseOptions::geodesic_warm_start), about 1.45x fewer steps.
+    const double fps = options.quick ? 1 : 12;
+    std::map<std::string, long> counts;
+    double seconds = 0;
+    ctx.geodesic_warm_start = true;
+    ctx.geodesic_status_counts = &counts;
+    ctx.geodesic_seconds = &seconds;
+    auto [cls, clu] =
+        walk_run(main_sel, "_exact", "[4b] the same trials with the exact geodesic (--exact)", fps, all_metrics());
+    ctx.geodesic_warm_start = false;
+    ctx.geodesic_status_counts = nullptr;
+    ctx.geodesic_seconds = nullptr;
     results["classification_exact"] = cls;
     results["clustering_exact"] = clu;
+    results["exact"] = {
+        {"enabled", true},
+        {"frame_rate", fps},
+        {"warm_start", true},
+        {"seconds", seconds},  // the geodesic matrix alone
+        {"status_counts", counts},
+        {"method", "Each matrix row warm-starts its solves from the neighbouring pair's curve moved to the new "
+                   "end (PairwiseOptions::geodesic_warm_start): on the 588 frames of seed 2012 its values differ from "
+                   "solves started on the straight line by median 3e-9, at most 3.1e-3 relative (E has several "
+                   "local minima; docs/limits.md)"}};
   }
 
   results["mean_pose"] = step("mean_pose", "[6/7] mean pose of jumping jacks (paper fig. 1b)",
