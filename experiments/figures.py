@@ -95,7 +95,7 @@ def fig_solver_effort(d, out_dir):
     ax.set_xscale("log")
     ax.set_xticks(it)
     ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
-    ax.set_xlabel("gradient-descent iterations (backtracking line search, from the straight line)")
+    ax.set_xlabel("gradient-descent iterations (Armijo backtracking, from the straight line)", fontsize=9)
     ax.set_ylabel("r = L(curve) / L(straight line)")
     ax.set_title("Trial %s, the same %d pairs: r against solver effort" % (d["trial"], d["pairs"]), fontsize=10)
     ax.legend(fontsize=7.5)

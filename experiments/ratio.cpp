@@ -3,8 +3,10 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
+#include <tuple>
 
 #include "experiments.hpp"
+#include "ratio_common.hpp"
 #include "posegeo/geodesic.hpp"
 #include "posegeo/io/npy.hpp"
 #include "posegeo/kinematics.hpp"
@@ -12,16 +14,16 @@
 namespace posegeo::experiments {
 namespace {
 
-constexpr int kSegments = 10;
 constexpr int kGrid = 61;  // fig. 3a background: kGrid × kGrid evaluations of trace(JᵀJ)
 
 // Fig. 3a: both curves projected onto the first two principal components of
 // their sample points, over trace(JᵀJ) on that plane.
-nlohmann::json fig3a_data(const Context& ctx, const Skeleton& s, const RowMatrixXd& line,
-                          const RowMatrixXd& geo) {
-  const Eigen::Index n = line.rows() + geo.rows();
+// `reg`: the regularised geodesic, drawn beside the bare one `geo`.
+nlohmann::json fig3a_data(const Context& ctx, const Skeleton& s, const RowMatrixXd& line, const RowMatrixXd& geo,
+                          const RowMatrixXd& reg, const std::string& trace_name) {
+  const Eigen::Index n = line.rows() + geo.rows() + reg.rows();
   Eigen::MatrixXd P(n, line.cols());
-  P << line, geo;
+  P << line, geo, reg;
   const Eigen::RowVectorXd centre = P.colwise().mean();
   const Eigen::MatrixXd X = P.rowwise() - centre;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(X, Eigen::ComputeThinV);
@@ -54,7 +56,7 @@ nlohmann::json fig3a_data(const Context& ctx, const Skeleton& s, const RowMatrix
       const Eigen::VectorXd theta = centre.transpose() + gx[c] * V.col(0) + gy[r] * V.col(1);
       trace(r, c) = metric_trace(s, theta);
     }
-  write_npy(ctx.figures_data_dir + "/fig3a_trace.npy", trace);
+  write_npy(ctx.figures_data_dir + "/" + trace_name, trace);
 
   auto points = [&](Eigen::Index from, Eigen::Index count) {
     nlohmann::json a = nlohmann::json::array();
@@ -63,45 +65,12 @@ nlohmann::json fig3a_data(const Context& ctx, const Skeleton& s, const RowMatrix
   };
   return {{"x", gx},
           {"y", gy},
-          {"trace_npy", "fig3a_trace.npy"},
+          {"trace_npy", trace_name},
           {"line", points(0, line.rows())},
           {"geodesic", points(line.rows(), geo.rows())},
+          {"geodesic_regularized", points(line.rows() + geo.rows(), reg.rows())},
+          {"epsilon", GeodesicOptions{}.regularization},
           {"explained", {sv[0] * sv[0] / total, sv.size() > 1 ? sv[1] * sv[1] / total : 0.0}}};
-}
-
-std::vector<std::array<int, 2>> draw_pairs(std::mt19937& rng, int frames, int count) {
-  std::vector<std::array<int, 2>> pair(count);
-  for (auto& p : pair) {
-    p[0] = static_cast<int>(uniform_below(rng, frames));
-    p[1] = static_cast<int>(uniform_below(rng, frames - 1));
-    if (p[1] >= p[0]) ++p[1];  // two different frames
-  }
-  return pair;
-}
-
-std::vector<Geodesic> solve(const Context& ctx, const Skeleton& s, const Motion& m,
-                            const std::vector<std::array<int, 2>>& pair) {
-  GeodesicOptions go;
-  go.segments = kSegments;
-  const int n = static_cast<int>(pair.size());
-  std::vector<Geodesic> geo(n);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(ctx.threads)
-  for (int k = 0; k < n; ++k)
-    geo[k] = geodesic(s, m.theta.row(pair[k][0]).transpose(), m.theta.row(pair[k][1]).transpose(), go);
-  return geo;
-}
-
-// The dofs that change most between two frames: what the straight line turns.
-nlohmann::json largest_turns(const Skeleton& s, const Motion& m, const std::array<int, 2>& p, int count) {
-  const std::vector<std::string> names = s.dof_names();
-  std::vector<int> order(s.dofs);
-  for (int k = 0; k < s.dofs; ++k) order[k] = k;
-  auto delta = [&](int k) { return std::abs(m.theta(p[0], k) - m.theta(p[1], k)); };
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return delta(a) > delta(b); });
-  nlohmann::json out = nlohmann::json::array();
-  for (int i = 0; i < std::min(count, s.dofs); ++i)
-    out.push_back({{"dof", names[order[i]]}, {"degrees", delta(order[i]) * 180.0 / 3.14159265358979323846}});
-  return out;
 }
 
 }  // namespace
@@ -122,9 +91,12 @@ nlohmann::json run_ratio(Context& ctx) {
 
   const int pairs = ctx.options.quick ? 20 : 100;
   const std::vector<std::array<int, 2>> pair = draw_pairs(rng, m.frames(), pairs);
-  ctx.say("  " + std::to_string(pairs) + " geodesics (N = " + std::to_string(kSegments) + ") in " +
-          data.entry(row).trial);
-  const std::vector<Geodesic> geo = solve(ctx, s, m, pair);
+  ctx.say("  " + std::to_string(pairs) + " geodesics (N = " + std::to_string(kRatioSegments) + ") in " +
+          data.entry(row).trial + ", with and without the regularisation");
+  const std::vector<Geodesic> geo = solve_pairs(ctx, s, m, pair);
+  GeodesicOptions bare_options;
+  bare_options.regularization = 0;
+  const std::vector<Geodesic> bare = solve_pairs(ctx, s, m, pair, bare_options);
 
   std::vector<double> ratios, lengths, line_lengths;
   int converged = 0, iterations_max = 0;
@@ -144,7 +116,7 @@ nlohmann::json run_ratio(Context& ctx) {
   nlohmann::json out = {{"trial", data.entry(row).trial},
                         {"trials", {data.entry(row).trial}},
                         {"pairs", pairs},
-                        {"segments", kSegments},
+                        {"segments", kRatioSegments},
                         {"min", *std::min_element(ratios.begin(), ratios.end())},
                         {"median", quantile(ratios, 0.5)},
                         {"max", *std::max_element(ratios.begin(), ratios.end())},
@@ -178,7 +150,7 @@ nlohmann::json run_ratio(Context& ctx) {
     if (mo.frames() < 2) continue;
     const Skeleton& so = data.skeleton_of(r);
     const std::vector<std::array<int, 2>> po = draw_pairs(rng, mo.frames(), other_pairs);
-    const std::vector<Geodesic> go = solve(ctx, so, mo, po);
+    const std::vector<Geodesic> go = solve_pairs(ctx, so, mo, po);
     std::vector<double> ro;
     for (const Geodesic& g : go) ro.push_back(g.summary.ratio);
     const int worst = static_cast<int>(std::min_element(ro.begin(), ro.end()) - ro.begin());
@@ -197,15 +169,30 @@ nlohmann::json run_ratio(Context& ctx) {
     return all;
   }());
 
-  const RowMatrixXd line = straight_line(m.theta.row(pair[pick][0]).transpose(),
-                                         m.theta.row(pair[pick][1]).transpose(), kSegments);
-  nlohmann::json f3a = fig3a_data(ctx, s, line, geo[pick].curve);
-  f3a["trial"] = data.entry(row).trial;
-  f3a["pair"] = pair[pick];
-  f3a["ratio"] = ratios[pick];
-  write_figure_data(ctx, "fig3a.json", f3a);
+  // Fig. 3a: the first pair drawn (the paper shows a random pair); and the worst.
+  for (const auto& [k, name, which] : {std::tuple<int, const char*, const char*>{0, "fig3a", "first pair drawn"},
+                                       {pick, "fig3a_worst", "pair with the smallest r"}}) {
+    const RowMatrixXd line = straight_line(m.theta.row(pair[k][0]).transpose(), m.theta.row(pair[k][1]).transpose(),
+                                           kRatioSegments);
+    nlohmann::json f = fig3a_data(ctx, s, line, bare[k].curve, geo[k].curve, std::string(name) + "_trace.npy");
+    f["trial"] = data.entry(row).trial;
+    f["pair"] = pair[k];
+    f["ratio"] = ratios[k];
+    f["which"] = which;
+    write_figure_data(ctx, std::string(name) + ".json", f);
+  }
   write_figure_data(ctx, "fig3b.json",
-                    {{"trial", data.entry(row).trial}, {"segments", kSegments}, {"ratios", ratios}});
+                    {{"trial", data.entry(row).trial}, {"segments", kRatioSegments}, {"ratios", ratios}});
+
+  // Why r differs from the paper's: every walking trial, solver effort, held dofs.
+  out.update(ratio_per_trial(ctx, row, ratios, pairs));
+  ctx.say("  the same pairs by gradient descent (5 to 200 iterations)");
+  out["solver_effort"] = ratio_solver_effort(ctx, s, m, pair, ratios);
+  write_figure_data(ctx, "solver_effort.json",
+                    {{"effort", out["solver_effort"]}, {"trial", data.entry(row).trial}, {"pairs", pairs}});
+  out["held_dofs"] = ratio_held_dofs(ctx, s, m, pair, geo);
+  out["first_pair"] = pair[0];
+  out["geodesic_regularization"] = regularization_effect(ctx, s, m, pair, bare, geo);
   return out;
 }
 

@@ -126,22 +126,6 @@ std::string format_report(const json& R) {
       }
       md << ".\n\n";
     }
-    if (ra.contains("other_trials") && !ra["other_trials"].empty()) {
-      md << "Beyond the paper: how much r depends on the trial (other walking trials drawn with the same seed, "
-         << ra["other_trials"][0].value("pairs", 0) << " random pairs each).\n\n"
-         << "| trial | smallest r | median r | largest turns in the worst pair |\n|---|---|---|---|\n";
-      for (const auto& o : ra["other_trials"]) {
-        md << "| " << o.value("trial", std::string()) << " | " << num(o, "min", 3) << " | " << num(o, "median", 3)
-           << " | ";
-        bool first = true;
-        for (const auto& t : o.value("worst_pair_largest_turns", json::array())) {
-          md << (first ? "" : ", ") << t.value("dof", std::string()) << " " << num(t, "degrees", 0) << "°";
-          first = false;
-        }
-        md << " |\n";
-      }
-      md << "\n";
-    }
     const double mn = get(ra, "min");
     if (std::isfinite(mn))
       md << (mn >= 0.94 ? "As in the paper, the straight line is nearly as short as the geodesic: the "
@@ -358,17 +342,32 @@ std::string format_report(const json& R) {
     }
     md << "* **Ratio (§3.1).** Our smallest r is " << fixed(mn, 3) << " (paper 0.94) and the median "
        << fixed(get(ra, "median"), 3) << ". ";
-    if (other_hi >= 0)
+    const json& ps = ra.value("per_trial_summary", json::object());
+    if (has_number(ps, "median_of_minima"))
+      md << "The smallest r depends strongly on the trial: over " << ps.value("trials", 0) << " walking trials ("
+         << ps.value("pairs", 0) << " pairs each) it ranges from " << num(ps, "min_of_minima", 3) << " to "
+         << num(ps, "max_of_minima", 3) << " (median " << num(ps, "median_of_minima", 3) << "), and "
+         << ps.value("reaching", 0) << " trials reach 0.94 or more. ";
+    else if (other_hi >= 0)
       md << "The smallest r depends strongly on the trial: " << fixed(other_lo, 3) << " to " << fixed(other_hi, 3)
          << " in the other walking trials. ";
+    const json& eff = ra.value("solver_effort", json::array());
+    for (const auto& e : eff)
+      if (e["iterations"].is_number() && get(e, "min") <= 0.94) {
+        md << "A first-order solver stopped after " << e["iterations"].get<int>() << " iterations gives a smallest r "
+           << "of " << num(e, "min", 3) << " on the same pairs: the paper's 0.94 is what an unconverged geodesic "
+              "gives here. ";
+        break;
+      }
     if (max_turn > 360)
       md << "Where it is far below the paper's, a joint angle winds through whole turns in the data ("
          << turn_dof << " changes by " << fixed(max_turn, 0) << "° between the two frames of " << turn_trial
          << "): the straight line in angle space follows every turn, the geodesic does not, so the line is "
             "much longer. ";
     std::vector<std::string> near_one;
-    for (const auto& o : ra.value("other_trials", json::array()))
-      if (get(o, "min") >= 0.94) near_one.push_back(o.value("trial", std::string()));
+    if (!ps.is_object() || !ps.contains("reaching"))
+      for (const auto& o : ra.value("other_trials", json::array()))
+        if (get(o, "min") >= 0.94) near_one.push_back(o.value("trial", std::string()));
     if (!near_one.empty()) {
       md << "The paper's \"all close to 1, smallest 0.94\" holds (over the pairs drawn) in ";
       for (std::size_t i = 0; i < near_one.size(); ++i) md << (i ? ", " : "") << near_one[i];

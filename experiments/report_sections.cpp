@@ -35,8 +35,12 @@ void ratio_departures(std::ostringstream& md, const json& R) {
       md << " A minimum over fewer pairs is biased upwards: over blocks of 25 pairs the same trials give a mean "
             "smallest r of "
          << num(ps, "mean_min_of_25", 3) << " against " << num(ps, "mean_min", 3) << " over 100.";
-    md << " The paper's 0.94 is a typical trial's minimum, not an outlier; "
-       << ra.value("trial", std::string()) << " (§3.1's trial) is "
+    const double reach = ps.value("trials", 0) ? static_cast<double>(ps.value("reaching", 0)) / ps.value("trials", 1) : 0;
+    md << " So the paper's 0.94 is "
+       << (reach >= 0.25 && reach <= 0.75 ? "what a typical walking trial gives"
+           : reach > 0.75                 ? "below what most walking trials give"
+                                          : "above what most walking trials give")
+       << " (" << share(reach) << " of them reach it); " << ra.value("trial", std::string()) << " (§3.1's trial) is "
        << (get(ra, "min") < get(ps, "median_of_minima") ? "below" : "above") << " the median.\n\n";
     figure(md, R, "fig_ratio_trials.png",
            "Smallest r per walking trial (" + std::to_string(per[0].value("pairs", 0)) +
@@ -85,15 +89,16 @@ void ratio_departures(std::ostringstream& md, const json& R) {
   const json& held = ra.value("held_dofs", json());
   if (held.is_object() && held.contains("groups")) {
     md << "### Which dofs make the smallest r?\n\n"
-       << "The same pairs solved again with one group of dofs held on the straight line (a large "
-          "regularisation weight on those dofs only), so only the other dofs may leave the line. Where the "
-          "smallest r rises to near 1, that group carries the shortening.\n\n"
-       << "| dofs held on the line | smallest r | median r | the pair with the smallest r |\n|---|---|---|---|\n";
-    md << "| none (§3.1) | " << num(ra, "min", 4) << " | " << num(ra, "median", 4) << " | "
-       << ra.value("figure_pair", json::array()).dump() << " |\n";
+       << "Each geodesic of §3.1 taken apart by groups of dofs: r of the geodesic with one group put back on "
+          "the straight line (the group held at the line's values), and r of the straight line with only that "
+          "group taken from the geodesic. A group that carries the shortening brings r back near 1 when held "
+          "and alone shortens the line by most of the geodesic's gain. In the pair with the smallest r, frames "
+       << held.value("worst_pair", json::array()).dump() << " (r = " << num(held, "worst_pair_ratio", 4) << "):\n\n"
+       << "| dofs | r, group held on the line: that pair | smallest over the pairs | r, only the group off the "
+          "line: that pair |\n|---|---|---|---|\n";
     for (const auto& g : held["groups"])
-      md << "| " << g.value("group", std::string()) << " (" << g.value("dofs", json::array()).size() << " dofs) | "
-         << num(g, "min", 4) << " | " << num(g, "median", 4) << " | " << g.value("worst_pair", json::array()).dump()
+      md << "| " << g.value("group", std::string()) << " (" << g.value("dofs", json::array()).size() << ") | "
+         << num(g, "worst_pair_held", 4) << " | " << num(g, "min_held", 4) << " | " << num(g, "worst_pair_alone", 4)
          << " |\n";
     md << "\n";
     if (held.contains("explanation")) md << held["explanation"].get<std::string>() << "\n\n";
@@ -104,25 +109,30 @@ void regularization_section(std::ostringstream& md, const json& R) {
   const json& g = R.value("geodesic_regularization", json());
   if (!g.is_object() || g.contains("skipped")) return;
   const json& ex = g.value("largest_dof_excursion", json::object());
+  const json& any = g.value("largest_excursion_any_dof", json::object());
   md << "### The metric's flat directions: a regularised geodesic\n\n"
-     << "J has (near-)zero columns for dofs that move almost nothing (fingers, thumbs, toes, short wrists), so "
-        "the discrete energy is flat along them and a converged curve may wander there. posegeo adds "
-        "ε·s·Σₙ‖θₙ − θₙ₋₁‖² to the energy (s = the metric's scale along the pair, E(line) / Σₙ‖Δθₙ‖²; "
-        "`--regularization`, default ε = "
+     << "J has (near-)zero columns for dofs that move almost nothing, so the discrete energy is flat along them "
+        "and a converged curve may wander there. posegeo adds ε·s·Σₙ‖θₙ − θₙ₋₁‖² to the energy (s = the "
+        "metric's scale along the pair, E(line) / Σₙ‖Δθₙ‖²; `--regularization`, default ε = "
      << sci(get(g, "epsilon")) << "; 0 = the bare energy). On the " << g.value("pairs", 0)
-     << " pairs of §3.1:\n\n| quantity | ε = 0 | ε = " << sci(get(g, "epsilon"))
+     << " pairs of §3.1, with flat dofs = " << g.value("flat_rule", std::string()) << " (here "
+     << list(g.value("flat_dofs", json::array())) << "):\n\n| quantity | ε = 0 | ε = " << sci(get(g, "epsilon"))
      << " |\n|---|---|---|\n"
-     << "| largest per-dof excursion from the line, over pairs and sample points | " << fixed(get(ex, "before"), 4)
-     << " rad (" << g.value("largest_dof_before", std::string()) << ") | " << fixed(get(ex, "after"), 4) << " rad ("
-     << g.value("largest_dof_after", std::string()) << ") |\n"
-     << "| median over pairs of the largest excursion | " << num(g, "median_excursion_before", 4) << " rad | "
+     << "| largest excursion of a flat dof from the line, over pairs and sample points | "
+     << fixed(get(ex, "before"), 4) << " rad (" << g.value("largest_dof_before", std::string()) << ") | "
+     << fixed(get(ex, "after"), 4) << " rad (" << g.value("largest_dof_after", std::string()) << ") |\n"
+     << "| median over pairs of that excursion | " << num(g, "median_excursion_before", 4) << " rad | "
      << num(g, "median_excursion_after", 4) << " rad |\n"
+     << "| largest excursion of any dof | " << num(any, "before", 4) << " rad (" << any.value("dof_before", std::string())
+     << ") | " << num(any, "after", 4) << " rad (" << any.value("dof_after", std::string()) << ") |\n"
      << "| smallest r | " << num(g, "min_ratio_before", 6) << " | " << num(g, "min_ratio_after", 6) << " |\n"
      << "| median r | " << num(g, "median_ratio_before", 6) << " | " << num(g, "median_ratio_after", 6) << " |\n\n"
      << "The lengths change by at most " << sci(get(g, "max_relative_length_change"))
-     << " relative (r alike), while the excursions in the flat dofs shrink: the regularised curve is the "
-        "one among the energy's near-minimisers nearest the line in θ, so it no longer swings the end-effector "
-        "angles for no reason (fig. 3a shows both curves).\n\n";
+     << " relative (r alike), while the flat dofs stay near the line: the regularised curve is the one among "
+        "the energy's near-minimisers nearest the line in θ, so it no longer turns the head or hands about "
+        "their own axes for no reason (fig. 3a shows both curves). The largest excursions that remain are in "
+        "dofs that do move F (they shorten the curve), and a larger ε would pull those back too, at a cost "
+        "in length (about 2e-5 relative at ε = 1e-6 on pairs of the §3 frames, docs/limits.md).\n\n";
 }
 
 void classification_protocols(std::ostringstream& md, const json& R, const json& cls) {

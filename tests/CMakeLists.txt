@@ -54,6 +54,18 @@ if(POSEGEO_MPI AND EXISTS /usr/bin/python3)
   endforeach()
 endif()
 
+# The reproduced numbers pinned to the README's tables (issue 11): `reproduce --quick`
+# always; the full run (about a minute) under the label `ci`, which scripts/test runs.
+if(EXISTS /usr/bin/python3)
+  foreach(which quick full)
+    add_test(NAME reproduce_pinned_${which}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/experiments/pinned_numbers_test.py ${which})
+    set_tests_properties(reproduce_pinned_${which} PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "POSEGEO_CLI=$<TARGET_FILE:posegeo_cli>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+  set_tests_properties(reproduce_pinned_full PROPERTIES LABELS ci)
+endif()
+
 # The installed tree: examples/cpp built against it (CMake package and pkg-config) and
 # the installed Python module (cmake/install_test.cmake). Needs the whole build.
 add_test(NAME install_consumer
