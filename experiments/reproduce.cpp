@@ -153,8 +153,8 @@ std::string reproduce(const ReproduceOptions& options) {
   if (options.exact) {
     // All five measures on the same frames as [4/7], 12 Hz: about 172,000 exact
     // solves, about 5 ms each from the line between frames of different trials.
-    // Each matrix row warm-starts its solves from the neighbouring pair's curve
-    // (PairwiseOptions::geodesic_warm_start), about 1.45x fewer steps.
+    // Each 16 x 16 tile of the matrix warm-starts its solves from neighbouring
+    // pairs' curves (PairwiseOptions::geodesic_warm_start): half the steps.
     const double fps = options.quick ? 1 : 12;
     std::map<std::string, long> counts;
     double seconds = 0;
@@ -174,9 +174,9 @@ std::string reproduce(const ReproduceOptions& options) {
         {"warm_start", true},
         {"seconds", seconds},  // the geodesic matrix alone
         {"status_counts", counts},
-        {"method", "Each matrix row warm-starts its solves from the neighbouring pair's curve moved to the new "
-                   "end (PairwiseOptions::geodesic_warm_start): on the 588 frames of seed 2012 its values differ from "
-                   "solves started on the straight line by median 3e-9, at most 3.1e-3 relative (E has several "
+        {"method", "Each solve starts from a neighbouring pair's curve moved to its own ends "
+                   "(PairwiseOptions::geodesic_warm_start): on the 588 frames of seed 2012 the values differ from "
+                   "solves started on the straight line by median 3.4e-9, at most 2.5e-3 relative (E has several "
                    "local minima; docs/limits.md)"}};
   }
 

@@ -73,7 +73,7 @@ struct GeodesicOptions {
   // E's near-minimisers nearest the line; a dof that moves nothing stays on it.
   // length, energy and ratio stay those of F alone (the curve's, not the term's).
   // The default 1e-7 changes lengths by < 2e-7 relative on CMU pairs and cuts the
-  // largest wander 5× (docs/limits.md, "Regularisation"); 0 = the bare E, bit for
+  // largest wander 5× (docs/limits.md, "The exact geodesic"); 0 = the bare E, bit for
   // bit the solve without the term.
   double regularization = 1e-7;
   // Checks the options; on failure writes the reason to *error (if given) and returns false.
@@ -116,7 +116,7 @@ Geodesic geodesic(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
 // regularising term) is above the line's is replaced by the line, so an
 // unrelated curve costs nothing. line_length, ratio and the never-more-energy-
 // than-the-line guarantee still refer to the line. E is not convex: another
-// start may end in another local minimum (on CMU pairs up to 3e-3 relative in
+// start may end in another local minimum (on CMU pairs up to 2.5e-3 relative in
 // length, docs/limits.md); geodesic()'s bits only from the line itself.
 Geodesic geodesic_from(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
                        const Eigen::Ref<const Eigen::VectorXd>& b, const Eigen::Ref<const RowMatrixXd>& start,

@@ -25,12 +25,13 @@ struct PairwiseOptions {
   GeodesicOptions geodesic;
   int threads = 0;      // thread_count(threads) (threads.hpp): 0 = $OMP_NUM_THREADS, else all cores
   // Metric::Geodesic, opt-in (default off: every entry is distance()'s bits):
-  // each output row is one task whose pairs are solved in column order from the
-  // row's pose, pair (r, c) started from pair (r, c − 1)'s curve shifted to the
-  // new end, θₙ + (n/N)(θ_c − θ_{c−1}) (geodesic_from): about 30 % fewer steps
-  // where columns are consecutive frames. A warm start may end in another local
-  // minimum of E than the line does, so entries differ from distance()'s (on the
-  // §3 frames: median 3e-9, up to 3e-3 relative; docs/limits.md); still the
+  // each 16 × 16 tile of the output is one task solved row by row from the
+  // row's pose, pair (r, c) started from the curve of pair (r, c − 1) moved to
+  // the new end, θₙ + (n/N)(θ_c − θ_{c−1}), or of pair (r − 1, c) moved to the
+  // new start, whichever has the lower E (geodesic_from): rows and columns of
+  // consecutive frames then take about half the steps. A warm start may end in
+  // another local minimum of E than the line does, so entries differ from
+  // distance()'s (docs/limits.md gives the measured differences); still the
   // same bits for any thread count. Not with PairDistances or
   // pairwise_block_into (UsageError).
   bool geodesic_warm_start = false;

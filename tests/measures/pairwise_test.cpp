@@ -394,7 +394,7 @@ TEST(Pairwise, GeodesicMatchesTheSolver) {
   EXPECT_TRUE((C.array() == D.topRightCorner(2, 3).array()).all());
 }
 
-// Warm-started rows (PairwiseOptions::geodesic_warm_start) on consecutive
+// Warm-started tiles (PairwiseOptions::geodesic_warm_start) on consecutive
 // frames of two trials: within the stated tolerance of the cold matrix, exactly
 // symmetric, the same bits for any thread count; the status counts cover every
 // distinct pair once.
@@ -437,9 +437,13 @@ TEST(Pairwise, GeodesicWarmStartAgreesWithColdSolves) {
     EXPECT_EQ(again, warm_counts);
   }
   o.geodesic_status_counts = nullptr;
-  // A cross matrix's row is the same chain of solves as the symmetric row over the same columns.
-  const Eigen::MatrixXd X = cross_distances(cmu16(), t.topRows(1), t.bottomRows(13), o);
-  EXPECT_TRUE((X.array() == W.topRightCorner(1, 13).array()).all());
+  // Cross matrices warm-start within their tiles as well, for any thread count.
+  const Eigen::MatrixXd X = cross_distances(cmu16(), t.topRows(5), t, o);
+  o.threads = 2;
+  EXPECT_TRUE((cross_distances(cmu16(), t.topRows(5), t, o).array() == X.array()).all());
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < t.rows(); ++j)
+      if (i != j) EXPECT_NEAR(X(i, j), C(i, j), 2e-3 * C(i, j)) << i << ", " << j;
   // Per-pair callers cannot warm-start: a pair's value would depend on the pairs before it.
   EXPECT_THROW(PairDistances(cmu16(), t, t, o), UsageError);
   Eigen::MatrixXd block(4, 4);
