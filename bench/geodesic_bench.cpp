@@ -1,7 +1,9 @@
 // The geodesic on real walking frames (subject 16, trial 16_15), N = 10, one
 // thread: time per geodesic over random pairs (median, mean, 90th percentile,
 // thread CPU time) for each solver, the solver iterations and the cost of one,
-// and geodesic-approx on one pair. Run from the repository root (or set POSEGEO_DATA).
+// gradient descent cut at k steps, the exact matrix over consecutive frames of
+// a walk and a run cold and with warm-started rows (pairs/s), and
+// geodesic-approx on one pair. Run from the repository root (or set POSEGEO_DATA).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -16,6 +18,7 @@
 #include "posegeo/io/asf.hpp"
 #include "posegeo/kinematics.hpp"
 #include "posegeo/measures.hpp"
+#include "posegeo/pairwise.hpp"
 
 namespace {
 
@@ -108,12 +111,55 @@ void BM_Geodesic_Ceres_SparseNormalCholesky(benchmark::State& s) {
 void BM_Geodesic_Ceres_DenseNormalCholesky(benchmark::State& s) {
   geodesics(s, options(GeodesicSolver::Ceres, false, CeresLinearSolver::DenseNormalCholesky));
 }
+// First order, cut at k steps (the effort axis of the report's r(k)); the
+// counters also give the mean ratio reached and the block-tridiagonal solver's.
+void BM_Geodesic_GradientDescent(benchmark::State& state) {
+  GeodesicOptions o = options(GeodesicSolver::GradientDescent);
+  o.max_iterations = static_cast<int>(state.range(0));
+  const Walk* w = walk();
+  if (!w) return state.SkipWithError("CMU data not found (set POSEGEO_DATA)");
+  double ratio = 0, converged_ratio = 0;
+  for (const auto& [i, j] : w->pairs) {
+    const Eigen::VectorXd a = w->motion.theta.row(i).transpose(), b = w->motion.theta.row(j).transpose();
+    ratio += geodesic(w->skeleton, a, b, o).summary.ratio;
+    converged_ratio += geodesic(w->skeleton, a, b).summary.ratio;
+  }
+  geodesics(state, o);
+  state.counters["mean_ratio"] = ratio / static_cast<double>(w->pairs.size());
+  state.counters["trust_region_ratio"] = converged_ratio / static_cast<double>(w->pairs.size());
+  state.counters["pairs_per_s"] = 1e3 / state.counters["mean_ms"];
+}
 BENCHMARK(BM_Geodesic_BlockTridiagonal)->Unit(benchmark::kMillisecond)->Iterations(4);
 BENCHMARK(BM_Geodesic_BlockTridiagonal_EveryStep)->Unit(benchmark::kMillisecond)->Iterations(4);
 BENCHMARK(BM_Geodesic_BlockTridiagonal_Newton)->Unit(benchmark::kMillisecond)->Iterations(4);
 BENCHMARK(BM_Geodesic_BlockTridiagonal_Limits)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_Geodesic_Ceres_SparseNormalCholesky)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Geodesic_Ceres_DenseNormalCholesky)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Geodesic_GradientDescent)->Arg(5)->Arg(20)->Arg(200)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// The exact matrix, one thread, over every 10th frame of the walk 16_15 and of
+// the run 16_35 (12 Hz, 16 frames each: 496 pairs, most between the trials, as
+// in reproduce --exact): from the line, and with warm-started rows.
+void geodesic_matrix(benchmark::State& state, bool warm) {
+  const Walk* w = walk();
+  if (!w) return state.SkipWithError("CMU data not found (set POSEGEO_DATA)");
+  static const Motion run = read_amc(bench::data_dir() + "/subjects/16/16_35.amc.gz", w->skeleton);
+  RowMatrixXd frames(32, w->skeleton.dofs);
+  for (int i = 0; i < 16; ++i) {
+    frames.row(i) = w->motion.theta.row(10 * i);
+    frames.row(16 + i) = run.theta.row(10 * i);
+  }
+  PairwiseOptions o;
+  o.metric = Metric::Geodesic;
+  o.threads = 1;
+  o.geodesic_warm_start = warm;
+  for (auto _ : state) benchmark::DoNotOptimize(pairwise_distances(w->skeleton, frames, o).sum());
+  state.counters["pairs_per_s"] = benchmark::Counter(32.0 * 31 / 2 * state.iterations(), benchmark::Counter::kIsRate);
+}
+void BM_GeodesicMatrix_Cold(benchmark::State& s) { geodesic_matrix(s, false); }
+void BM_GeodesicMatrix_WarmStart(benchmark::State& s) { geodesic_matrix(s, true); }
+BENCHMARK(BM_GeodesicMatrix_Cold)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+BENCHMARK(BM_GeodesicMatrix_WarmStart)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 
 // geodesic-approx (N = 10) on one pair: N + 1 forward kinematics, or N − 1 with F(a), F(b) known.
 void BM_GeodesicApprox(benchmark::State& state) {
