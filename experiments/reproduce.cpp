@@ -168,6 +168,18 @@ std::string reproduce(const ReproduceOptions& options) {
     ctx.geodesic_seconds = nullptr;
     results["classification_exact"] = cls;
     results["clustering_exact"] = clu;
+    // The same frames as [4/7] (12 Hz in the full run): the exact geodesic's entries
+    // belong beside the other measures' in classification and clustering too.
+    const nlohmann::json& main_cls = results["classification"];
+    if (!options.quick && cls.contains("geodesic") && main_cls.is_object() && !main_cls.contains("skipped") &&
+        main_cls.value("frames", -1) == cls.value("frames", -2)) {
+      results["classification"]["geodesic"] = cls["geodesic"];
+      results["clustering"]["geodesic"] = clu["geodesic"];
+      for (const char* key : {"bandwidth_scan", "equal_length", "phase_agreement"})
+        if (clu.contains(key) && clu[key].contains("geodesic")) results["clustering"][key]["geodesic"] = clu[key]["geodesic"];
+      if (clu.contains("analyses") && clu["analyses"]["measures"].contains("geodesic"))
+        results["clustering"]["analyses"]["measures"]["geodesic"] = clu["analyses"]["measures"]["geodesic"];
+    }
     results["exact"] = {
         {"enabled", true},
         {"frame_rate", fps},

@@ -21,8 +21,10 @@ enum Stream : unsigned {
   kWalkRunStream = 4,
   kOnePersonStream = 5,
   kMeanPoseStream = 6,
-  kRatioTrialsStream = 7,  // ratio.per_trial: the pairs of the other walking trials
-  kClassificationDrawsStream = 11,  // + stratum index (classification_draws.cpp)
+  // Streams added later sit at 1000 and up: the seed-sensitivity control draws with
+  // seeds S+1 … S+10, whose streams reach S+16, and must not share an engine with them.
+  kRatioTrialsStream = 1001,          // ratio.per_trial: the pairs of the other walking trials
+  kClassificationDrawsStream = 1010,  // + stratum index (classification_draws.cpp)
 };
 std::mt19937 make_stream(unsigned seed, Stream stream);
 
