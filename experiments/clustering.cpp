@@ -15,11 +15,7 @@
 namespace posegeo::experiments {
 
 nlohmann::json run_clustering(const Context& ctx, const FrameSet& set, const Matrices& D) {
-  std::vector<std::array<int, 2>> tasks;
-  for (int w = 0; w < set.trials(); ++w)
-    if (set.trial_class[w] == 0)
-      for (int r = 0; r < set.trials(); ++r)
-        if (set.trial_class[r] == 1) tasks.push_back({w, r});
+  const std::vector<std::array<int, 2>> tasks = walk_run_tasks(set);
   const int n = static_cast<int>(tasks.size());
 
   std::vector<std::vector<int>> index(n), classes(n);

@@ -135,11 +135,7 @@ TaskResult analyse_task(const Eigen::MatrixXd& M, const std::vector<int>& index,
 nlohmann::json run_clustering_analyses(const Context& ctx, const FrameSet& set, const Matrices& D,
                                        const std::string& figure_name) {
   const Skeleton& s = *ctx.reference;
-  std::vector<std::array<int, 2>> tasks;
-  for (int w = 0; w < set.trials(); ++w)
-    if (set.trial_class[w] == 0)
-      for (int r = 0; r < set.trials(); ++r)
-        if (set.trial_class[r] == 1) tasks.push_back({w, r});
+  const std::vector<std::array<int, 2>> tasks = walk_run_tasks(set);
   const int n = static_cast<int>(tasks.size());
 
   // Gait phase per frame: which thigh is further forward.

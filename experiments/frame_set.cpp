@@ -70,6 +70,15 @@ nlohmann::json source_frame_rates(const Context& ctx, const FrameSet& set) {
   return out;
 }
 
+std::vector<std::array<int, 2>> walk_run_tasks(const FrameSet& set) {
+  std::vector<std::array<int, 2>> tasks;
+  for (int w = 0; w < set.trials(); ++w)
+    if (set.trial_class[w] == 0)
+      for (int r = 0; r < set.trials(); ++r)
+        if (set.trial_class[r] == 1) tasks.push_back({w, r});
+  return tasks;
+}
+
 Matrices distance_matrices(const Context& ctx, const FrameSet& set, const std::vector<Metric>& metrics) {
   Matrices out;
   for (Metric m : metrics) {

@@ -3,6 +3,7 @@
 // one distance matrix per measure over all of them (experiments 2ab, 3, 4 index
 // into these matrices instead of recomputing distances).
 #include <Eigen/Core>
+#include <array>
 #include <functional>
 #include <map>
 #include <vector>
@@ -40,6 +41,10 @@ FrameSet frame_set_with_stride(Context& ctx, const std::vector<int>& rows,
 // The recordings' own frame rates behind the set: per distinct manifest fps, the
 // stride between the set's frames of a trial and how many trials ([{fps, stride, trials}]).
 nlohmann::json source_frame_rates(const Context& ctx, const FrameSet& set);
+
+// Every (walk, run) pair of trials of the set (class 0, class 1), walks outer: the
+// tasks of §3.4.
+std::vector<std::array<int, 2>> walk_run_tasks(const FrameSet& set);
 
 using Matrices = std::map<Metric, Eigen::MatrixXd>;
 // One pairwise matrix per measure over all frames of the set.

@@ -104,17 +104,7 @@ class Solver {
     };
     const auto started = std::chrono::steady_clock::now();
     while (true) {
-      if (r.iterations >= o.max_iterations) {
-        r.status = "max_iterations";
-        r.message = "Maximum number of iterations reached.";
-        return r;
-      }
-      if (o.max_seconds > 0 &&
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() >= o.max_seconds) {
-        r.status = "time_limit";
-        r.message = "Time limit reached.";
-        return r;
-      }
+      if (out_of_budget(o, started, r)) return r;
       if (radius < kMinRadius) return done(r, "Minimum trust region radius reached.");
       const double mu = 1.0 / radius;
       const bool stale = may_reuse;

@@ -55,17 +55,7 @@ class GradientDescent {
     double t = largest > 0 ? 1.0 / largest : 1.0;
     const auto started = std::chrono::steady_clock::now();
     while (true) {
-      if (r.iterations >= o.max_iterations) {
-        r.status = "max_iterations";
-        r.message = "Maximum number of iterations reached.";
-        return r;
-      }
-      if (o.max_seconds > 0 &&
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() >= o.max_seconds) {
-        r.status = "time_limit";
-        r.message = "Time limit reached.";
-        return r;
-      }
+      if (out_of_budget(o, started, r)) return r;
       double new_cost = cost, decrease = 0;
       bool accepted = false;
       for (int tries = 0; tries < kMaxBacktracks; ++tries, t *= 0.5) {

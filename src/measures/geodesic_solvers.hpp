@@ -4,6 +4,7 @@
 // regularising term ε·Σₙ‖θₙ − θₙ₋₁‖². geodesic.cpp checks the
 // arguments, builds the straight line, calls one of them and guards the result.
 #include <Eigen/Core>
+#include <chrono>
 #include <string>
 
 #include "posegeo/geodesic.hpp"
@@ -31,6 +32,25 @@ struct GeodesicReport {
   std::string status;        // "converged", "max_iterations", "failed"
   std::string message;
 };
+
+// The budget test both of posegeo's own solvers make before each step: true (with
+// r's status and message set) once max_iterations steps were tried or max_seconds
+// have passed since `started`.
+inline bool out_of_budget(const GeodesicOptions& o, std::chrono::steady_clock::time_point started,
+                          GeodesicReport& r) {
+  if (r.iterations >= o.max_iterations) {
+    r.status = "max_iterations";
+    r.message = "Maximum number of iterations reached.";
+    return true;
+  }
+  if (o.max_seconds > 0 &&
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() >= o.max_seconds) {
+    r.status = "time_limit";
+    r.message = "Time limit reached.";
+    return true;
+  }
+  return false;
+}
 
 // Both need N ≥ 2 (at least one interior pose) and a start inside the box.
 GeodesicReport solve_geodesic_ceres(const GeodesicProblem& problem);
