@@ -190,9 +190,9 @@ nlohmann::json run_ratio(Context& ctx) {
   out["solver_effort"] = ratio_solver_effort(ctx, s, m, pair, ratios);
   write_figure_data(ctx, "solver_effort.json",
                     {{"effort", out["solver_effort"]}, {"trial", data.entry(row).trial}, {"pairs", pairs}});
-  out["held_dofs"] = ratio_held_dofs(ctx, s, m, pair, geo);
+  out["held_dofs"] = ratio_held_dofs(s, m, pair, geo);
   out["first_pair"] = pair[0];
-  out["geodesic_regularization"] = regularization_effect(ctx, s, m, pair, bare, geo);
+  out["geodesic_regularization"] = regularization_effect(s, m, pair, bare, geo);
   return out;
 }
 

@@ -163,9 +163,8 @@ nlohmann::json ratio_solver_effort(const Context& ctx, const Skeleton& s, const 
   return out;
 }
 
-nlohmann::json ratio_held_dofs(const Context& ctx, const Skeleton& s, const Motion& m,
+nlohmann::json ratio_held_dofs(const Skeleton& s, const Motion& m,
                                const std::vector<std::array<int, 2>>& pairs, const std::vector<Geodesic>& geo) {
-  (void)ctx;
   struct Group {
     const char* name;
     std::vector<int> dofs;
@@ -222,10 +221,9 @@ nlohmann::json ratio_held_dofs(const Context& ctx, const Skeleton& s, const Moti
   return out;
 }
 
-nlohmann::json regularization_effect(const Context& ctx, const Skeleton& s, const Motion& m,
+nlohmann::json regularization_effect(const Skeleton& s, const Motion& m,
                                      const std::vector<std::array<int, 2>>& pairs, const std::vector<Geodesic>& bare,
                                      const std::vector<Geodesic>& regularized) {
-  (void)ctx;
   // A dof is flat for a pair where its column of J at the pair's midpoint has a
   // squared norm below 1e-3 of the mean column's: it moves F almost not at all.
   constexpr double kFlat = 1e-3;

@@ -31,10 +31,10 @@ nlohmann::json ratio_solver_effort(const Context& ctx, const Skeleton& s, const 
 // ratio.held_dofs: per group of dofs (arms, legs, spine, extremities), r of the §3.1
 // geodesics with that group put back on the line, and of the line with only that
 // group taken from the geodesic: which dofs carry the shortening.
-nlohmann::json ratio_held_dofs(const Context& ctx, const Skeleton& s, const Motion& m,
+nlohmann::json ratio_held_dofs(const Skeleton& s, const Motion& m,
                                const std::vector<std::array<int, 2>>& pairs, const std::vector<Geodesic>& geo);
 // geodesic_regularization: the §3.1 pairs without (ε = 0) and with the default ε.
-nlohmann::json regularization_effect(const Context& ctx, const Skeleton& s, const Motion& m,
+nlohmann::json regularization_effect(const Skeleton& s, const Motion& m,
                                      const std::vector<std::array<int, 2>>& pairs, const std::vector<Geodesic>& bare,
                                      const std::vector<Geodesic>& regularized);
 

@@ -207,7 +207,7 @@ std::string format_report(const json& R) {
           "most of its frames (a tie counts as wrong). The paper reports 90 % (angle) and 100 % "
           "(geodesic-approx).\n\n";
     classification_table(md, cl, true);
-    classification_protocols(md, R, cl);
+    classification_protocols(md, cl);
     classification_draws(md, R);
   }
   md << "### Control: walks and runs of one person (not in the paper)\n\n";
@@ -253,7 +253,7 @@ std::string format_report(const json& R) {
           "frames (the paper could not afford the exact geodesic at all).\n\n";
     exact_solves(md, R);
     classification_table(md, ce, false);
-    classification_protocols(md, R, ce);
+    classification_protocols(md, ce);
     if (ue.is_object() && !ue.contains("skipped")) {
       clustering_table(md, ue, false);
       clustering_analyses(md, R, ue, "_exact");

@@ -91,7 +91,7 @@ inline std::string source_rates(const json& c, const std::string& fallback) {
 // The sections that measure the departures from the paper (report_sections.cpp).
 void ratio_departures(std::ostringstream& md, const json& R);
 void regularization_section(std::ostringstream& md, const json& R);
-void classification_protocols(std::ostringstream& md, const json& R, const json& cls);
+void classification_protocols(std::ostringstream& md, const json& cls);
 void classification_draws(std::ostringstream& md, const json& R);
 void clustering_analyses(std::ostringstream& md, const json& R, const json& clu, const std::string& figure_suffix);
 void exact_solves(std::ostringstream& md, const json& R);

@@ -135,8 +135,7 @@ void regularization_section(std::ostringstream& md, const json& R) {
         "in length (about 2e-5 relative at ε = 1e-6 on pairs of the §3 frames, docs/limits.md).\n\n";
 }
 
-void classification_protocols(std::ostringstream& md, const json& R, const json& cls) {
-  (void)R;
+void classification_protocols(std::ostringstream& md, const json& cls) {
   md << "The paper had 1096 frames at 12 Hz for its 20 trials (about 55 per trial); ours are " << cls.value("frames", 0)
      << " frames for " << cls.value("walk", 0) + cls.value("run", 0) << " trials (about "
      << fixed(static_cast<double>(cls.value("frames", 0)) / std::max(1, cls.value("walk", 0) + cls.value("run", 0)), 0)

@@ -90,8 +90,8 @@ class Solver {
     const GeodesicOptions& o = p_.options;
     GeodesicReport r;
     evaluate_derivatives();
-    double cost = cost_of(F_, X_);
-    if (gradient_max_norm() <= o.gradient_tolerance) return done(r, "Gradient tolerance reached.");
+    double cost = half_cost(F_, X_, eps_);
+    if (gradient_max_norm() <= o.gradient_tolerance) return converged(r, "Gradient tolerance reached.");
     const int max_reuse = (bounded_ || newton_) ? 0 : o.factor_reuse;
     double radius = kInitialRadius, decrease_factor = 2.0;
     int invalid_in_a_row = 0, reused = 0;
@@ -105,7 +105,7 @@ class Solver {
     const auto started = std::chrono::steady_clock::now();
     while (true) {
       if (out_of_budget(o, started, r)) return r;
-      if (radius < kMinRadius) return done(r, "Minimum trust region radius reached.");
+      if (radius < kMinRadius) return converged(r, "Minimum trust region radius reached.");
       const double mu = 1.0 / radius;
       const bool stale = may_reuse;
       bool with_curvature = newton_ && !stale;
@@ -151,18 +151,18 @@ class Solver {
       // the solution it is then as small as a fresh step would be, which saves
       // the last factorisation. Otherwise a small stale step is retried fresh.
       const bool tiny_step = delta_.norm() <= o.parameter_tolerance * (x_norm + o.parameter_tolerance);
-      if (tiny_step && !stale) return done(r, "Parameter tolerance reached.");
+      if (tiny_step && !stale) return converged(r, "Parameter tolerance reached.");
       double new_cost = cost;
       if (!tiny_step) {
         for (int n = 1; n < N_; ++n) forward_kinematics(s_, candidate_.row(n).transpose(), Fc_[n]);
-        new_cost = cost_of(Fc_, candidate_);
+        new_cost = half_cost(Fc_, candidate_, eps_);
       }
       const double change = cost - new_cost;
       const bool small_change = std::isfinite(new_cost) && std::abs(change) <= o.function_tolerance * cost;
-      if (small_change && !stale) return done(r, "Function tolerance reached.");
+      if (small_change && !stale) return converged(r, "Function tolerance reached.");
       if (small_change && stale && model_change <= o.function_tolerance * cost) {
         if (change > 0) X_.middleRows(1, N_ - 1) = candidate_.middleRows(1, N_ - 1);
-        return done(r, "Function tolerance reached.");
+        return converged(r, "Function tolerance reached.");
       }
       const double rho = std::isfinite(new_cost) && !small_change ? change / model_change : -1.0;
       if (rho > kMinRelativeDecrease) {
@@ -177,7 +177,7 @@ class Solver {
         // The factor in hand may serve the next step while the model keeps proving good.
         reused = stale ? reused + 1 : 0;
         may_reuse = rho > 0.75 && reused < max_reuse && !with_curvature;
-        if (gradient_max_norm() <= o.gradient_tolerance) return done(r, "Gradient tolerance reached.");
+        if (gradient_max_norm() <= o.gradient_tolerance) return converged(r, "Gradient tolerance reached.");
       } else if (stale) {
         ++r.iterations;  // a stale step failed or was too small: the next one is fresh, the radius stays
         may_reuse = false;
@@ -188,22 +188,6 @@ class Solver {
   }
 
  private:
-  static GeodesicReport& done(GeodesicReport& r, const char* why) {
-    r.converged = true;
-    r.status = "converged";
-    r.message = why;
-    return r;
-  }
-
-  // ½ Σₙ ‖F(θₙ₋₁) − F(θₙ)‖² [+ ½ε Σₙ ‖θₙ − θₙ₋₁‖²] (Ceres' cost: half the energy).
-  double cost_of(const std::vector<Eigen::VectorXd>& F, const RowMatrixXd& X) const {
-    double e = 0;
-    for (int n = 1; n <= N_; ++n) e += (F[n - 1] - F[n]).squaredNorm();
-    if (regularized_)
-      for (int n = 1; n <= N_; ++n) e += eps_ * (X.row(n - 1) - X.row(n)).squaredNorm();
-    return 0.5 * e;
-  }
-
   // At X: F and J of every interior pose (by row group), the gradient Jᵀr and,
   // with exact_hessian, the curvature blocks. With rₙ = F(θₙ₋₁) − F(θₙ) the
   // gradient at pose n is Jₙᵀ(rₙ₊₁ − rₙ) = Jₙᵀwₙ, wₙ = 2Fₙ − Fₙ₋₁ − Fₙ₊₁.

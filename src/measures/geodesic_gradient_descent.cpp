@@ -50,8 +50,8 @@ class GradientDescent {
     GeodesicReport r;
     for (int n = 1; n < N_; ++n) forward_kinematics(s_, X_.row(n).transpose(), F_[n]);
     const double largest = 4.0 * (gradient() + eps_);  // ≥ the Gauss–Newton Hessian's norm
-    double cost = cost_of(F_, X_);
-    if (projected_gradient_norm() <= o.gradient_tolerance) return done(r, "Gradient tolerance reached.");
+    double cost = half_cost(F_, X_, eps_);
+    if (projected_gradient_norm() <= o.gradient_tolerance) return converged(r, "Gradient tolerance reached.");
     double t = largest > 0 ? 1.0 / largest : 1.0;
     const auto started = std::chrono::steady_clock::now();
     while (true) {
@@ -62,13 +62,13 @@ class GradientDescent {
         decrease = take_step(t);  // gᵀ(x − x⁺) ≥ 0
         if (!(decrease > 0)) break;  // the step rounds to nothing
         for (int n = 1; n < N_; ++n) forward_kinematics(s_, candidate_.row(n).transpose(), Fc_[n]);
-        new_cost = cost_of(Fc_, candidate_);
+        new_cost = half_cost(Fc_, candidate_, eps_);
         if (new_cost <= cost - kArmijo * decrease) {
           accepted = true;
           break;
         }
       }
-      if (!accepted) return done(r, "Line search found no decrease.");
+      if (!accepted) return converged(r, "Line search found no decrease.");
       ++r.iterations;
       ++r.successful_steps;
       const double step = (candidate_.middleRows(1, N_ - 1) - X_.middleRows(1, N_ - 1)).norm();
@@ -77,31 +77,16 @@ class GradientDescent {
       F_.swap(Fc_);  // the ends are the same in both
       const double change = cost - new_cost;
       cost = new_cost;
-      if (change <= o.function_tolerance * (cost + change)) return done(r, "Function tolerance reached.");
+      if (change <= o.function_tolerance * (cost + change)) return converged(r, "Function tolerance reached.");
       if (step <= o.parameter_tolerance * (x_norm + o.parameter_tolerance))
-        return done(r, "Parameter tolerance reached.");
+        return converged(r, "Parameter tolerance reached.");
       gradient();
-      if (projected_gradient_norm() <= o.gradient_tolerance) return done(r, "Gradient tolerance reached.");
+      if (projected_gradient_norm() <= o.gradient_tolerance) return converged(r, "Gradient tolerance reached.");
       t *= kGrowth;
     }
   }
 
  private:
-  static GeodesicReport& done(GeodesicReport& r, const char* why) {
-    r.converged = true;
-    r.status = "converged";
-    r.message = why;
-    return r;
-  }
-
-  double cost_of(const std::vector<Eigen::VectorXd>& F, const RowMatrixXd& X) const {
-    double e = 0;
-    for (int n = 1; n <= N_; ++n) e += (F[n - 1] - F[n]).squaredNorm();
-    if (eps_ > 0)
-      for (int n = 1; n <= N_; ++n) e += eps_ * (X.row(n - 1) - X.row(n)).squaredNorm();
-    return 0.5 * e;
-  }
-
   // G at X (F_ must be X's); returns maxₙ‖Jₙ‖²_F.
   double gradient() {
     double largest = 0;

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include "posegeo/geodesic.hpp"
 #include "posegeo/motion.hpp"
@@ -50,6 +51,26 @@ inline bool out_of_budget(const GeodesicOptions& o, std::chrono::steady_clock::t
     return true;
   }
   return false;
+}
+
+// A stop at a tolerance (or with nothing left to move): status "converged".
+inline GeodesicReport& converged(GeodesicReport& r, const char* why) {
+  r.converged = true;
+  r.status = "converged";
+  r.message = why;
+  return r;
+}
+
+// Ceres' cost, half the energy, of the curve X with poses' positions F:
+// ½ Σₙ ‖F(θₙ₋₁) − F(θₙ)‖² [+ ½ε Σₙ ‖θₙ − θₙ₋₁‖² where ε > 0] — the one both of
+// posegeo's own solvers minimise.
+inline double half_cost(const std::vector<Eigen::VectorXd>& F, const RowMatrixXd& X, double eps) {
+  const int N = static_cast<int>(X.rows()) - 1;
+  double e = 0;
+  for (int n = 1; n <= N; ++n) e += (F[n - 1] - F[n]).squaredNorm();
+  if (eps > 0)
+    for (int n = 1; n <= N; ++n) e += eps * (X.row(n - 1) - X.row(n)).squaredNorm();
+  return 0.5 * e;
 }
 
 // Both need N ≥ 2 (at least one interior pose) and a start inside the box.
