@@ -207,7 +207,7 @@ void add_knn(CLI::App& app) {
   auto* trial = cmd->add_flag("--exclude-trial", a->exclude_trial, "No neighbours from the query's own motion");
   cmd->add_option("--exclude-window", a->window,
                   "No neighbours within +-W frames (source frame indices) of the query in its own motion")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative())
       ->excludes(trial);
   add_frame_options(cmd, a->frames);
   cmd->add_option("--out", a->out, "Output prefix: PREFIX.indices.npy, PREFIX.distances.npy, PREFIX.rows.tsv")

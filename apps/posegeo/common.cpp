@@ -1,8 +1,9 @@
 #include "common.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
-#include <cmath>
+#include <stdexcept>
 #include <thread>
 
 #include "posegeo/error.hpp"
@@ -46,12 +47,28 @@ FrameSelection frame_selection(const FrameArgs& args) {
   return sel;
 }
 
+CLI::Validator non_negative() {
+  return CLI::Validator(
+      [](std::string& text) {
+        double v = 0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        return used == text.size() && std::isfinite(v) && v >= 0 ? std::string()
+                                                                 : "must be a finite number >= 0, not '" + text + "'";
+      },
+      "NUMBER >= 0");
+}
+
 void add_max_seconds_option(CLI::App* cmd, double& seconds) {
   cmd->add_option("--max-seconds", seconds,
                   "Stop each exact-geodesic solve after S seconds (status time_limit; results then depend on the "
                   "machine's speed). Default 0: no limit, and a skeleton whose solve could run for minutes is "
                   "refused (docs/limits.md)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
 }
 
 void add_threads_option(CLI::App* cmd, int& threads) {
@@ -90,7 +107,7 @@ void add_regularization_option(CLI::App* cmd, double& regularization) {
                   "dofs that barely move F (thumbs, toes) near the straight line; s = the line's energy / "
                   "sum_n |theta_n - theta_n-1|^2. Lengths stay those of F alone (default 1e-7: they change by "
                   "< 2e-7 relative on CMU pairs; 0 = the bare energy)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
 }
 
 }  // namespace posegeo::cli

@@ -41,6 +41,8 @@ FrameSelection frame_selection(const FrameArgs& args);
 
 // --threads T (default: $OMP_NUM_THREADS, else all cores: thread_count()).
 void add_threads_option(CLI::App* cmd, int& threads);
+// A finite number ≥ 0 (CLI11's NonNegativeNumber would print the range up to DBL_MAX).
+CLI::Validator non_negative();
 // --max-seconds: the exact geodesic's time limit per solve (GeodesicOptions::max_seconds).
 void add_max_seconds_option(CLI::App* cmd, double& seconds);
 inline int resolve_threads(int threads) { return thread_count(threads); }
