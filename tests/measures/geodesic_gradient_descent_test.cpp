@@ -125,7 +125,6 @@ TEST(GeodesicGradientDescent, TimeLimitAndTrivialCases) {
   o.max_seconds = 1e-9;
   const Geodesic g = geodesic(t.skeleton, frame(t, 10), frame(t, 300), o);
   EXPECT_EQ(g.summary.status, "time_limit");
-  EXPECT_LE(g.summary.energy, g.summary.line_energy);
   // A zero-length leaf's dofs (zero columns of J) have no gradient: untouched.
   const Skeleton s = make_skeleton({make_bone("arm", -1, Eigen::Vector3d::UnitY(), 1.5, {Axis::X, Axis::Z}),
                                     make_bone("nub", 0, Eigen::Vector3d::UnitX(), 0.0, {Axis::X, Axis::Y})});

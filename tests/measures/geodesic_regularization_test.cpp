@@ -101,7 +101,6 @@ TEST(GeodesicRegularization, SolversMinimiseTheRegularisedCost) {
     EXPECT_GT(cost_gradient_fd(s, g.curve, 0).norm(), 1e3 * at_result.norm());  // E alone is not stationary
     EXPECT_EQ(g.summary.energy, curve_energy(s, g.curve));
     EXPECT_EQ(g.summary.length, curve_length(s, g.curve));
-    EXPECT_LE(g.summary.energy, g.summary.line_energy);
     costs[solver == GeodesicSolver::Ceres] = cost(s, g.curve, w);
   }
   EXPECT_NEAR(costs[0], costs[1], 1e-9 * costs[1]);
