@@ -53,9 +53,11 @@ function(posegeo_pch target)
   endif()
 endfunction()
 
-# The library is split into layers; each layer links only the ones above it in
-# the data flow (io -> kinematics -> measures -> learn/experiments), so CMake
-# enforces that nothing downstream is included upstream.
+# The library is split into layers; each layer links only the ones below it
+# (core -> io, kinematics -> dataset -> measures -> search/learn/view ->
+# experiments; docs/architecture.md), so the linker checks that nothing upstream
+# uses what is downstream. Each layer's private headers are included from the
+# internal root src/ ("core/kinematic_plan.hpp"), never by ../ paths.
 function(posegeo_layer name)
   cmake_parse_arguments(L "" "" "SOURCES;DEPS" ${ARGN})
   if(NOT L_SOURCES)  # a layer still being written
@@ -64,23 +66,34 @@ function(posegeo_layer name)
   endif()
   add_library(${name} STATIC ${L_SOURCES})
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                                     PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PUBLIC ${L_DEPS} PRIVATE $<BUILD_INTERFACE:posegeo_flags>)
 endfunction()
 
-file(GLOB POSEGEO_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/io/*.cpp)
-posegeo_layer(posegeo_core SOURCES ${POSEGEO_CORE_SOURCES} DEPS Eigen3::Eigen ZLIB::ZLIB)
+file(GLOB POSEGEO_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
+posegeo_layer(posegeo_core SOURCES ${POSEGEO_CORE_SOURCES} DEPS Eigen3::Eigen)
 # Eigen would split its matrix products by the OpenMP thread count, and so change
 # their rounding with it; posegeo parallelises over pairs instead. PUBLIC, so every
 # translation unit that sees Eigen agrees (one definition of each template).
 target_compile_definitions(posegeo_core PUBLIC EIGEN_DONT_PARALLELIZE)
 
+# Files: ASF, AMC, BVH, .npy, gzip, and the one output rule (temporary, then rename).
+file(GLOB POSEGEO_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
+posegeo_layer(posegeo_io SOURCES ${POSEGEO_IO_SOURCES} DEPS posegeo_core ZLIB::ZLIB)
+
 file(GLOB POSEGEO_KIN_SOURCES CONFIGURE_DEPENDS src/kinematics/*.cpp)
 posegeo_layer(posegeo_kinematics SOURCES ${POSEGEO_KIN_SOURCES} DEPS posegeo_core)
 
+# The data-set layer: motions onto one model (MotionLoader), frame selection,
+# pose sets, the data folder and manifest, and every file that flows between
+# commands (rows.tsv, knn's files).
+file(GLOB POSEGEO_DATASET_SOURCES CONFIGURE_DEPENDS src/dataset/*.cpp)
+posegeo_layer(posegeo_dataset SOURCES ${POSEGEO_DATASET_SOURCES} DEPS posegeo_io posegeo_kinematics)
+
 file(GLOB POSEGEO_MEASURES_SOURCES CONFIGURE_DEPENDS src/measures/*.cpp)
 posegeo_layer(posegeo_measures SOURCES ${POSEGEO_MEASURES_SOURCES}
-              DEPS posegeo_kinematics Ceres::ceres OpenMP::OpenMP_CXX)
+              DEPS posegeo_dataset Ceres::ceres OpenMP::OpenMP_CXX)
 
 # Exact k-NN search (src/search): lower-bound features, a float GEMM on their principal axes.
 file(GLOB POSEGEO_SEARCH_SOURCES CONFIGURE_DEPENDS src/search/*.cpp)
@@ -107,15 +120,23 @@ endif()
 # Everything, for the CLI, the Python module and the tests.
 add_library(posegeo INTERFACE)
 target_link_libraries(posegeo INTERFACE posegeo_measures posegeo_search posegeo_learn posegeo_view)
+
+# posegeo's own programs (the CLI, Python, tests, benchmarks, the MPI driver): the
+# library, the experiments and the private headers under src/ (seams that are not
+# public API: the evaluation plan, the MPI hooks, what is exposed for tests).
+# Never installed.
+add_library(posegeo_internal INTERFACE)
+target_link_libraries(posegeo_internal INTERFACE posegeo)
+target_include_directories(posegeo_internal INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 if(TARGET posegeo_experiments)
-  target_link_libraries(posegeo INTERFACE posegeo_experiments)
+  target_link_libraries(posegeo_internal INTERFACE posegeo_experiments)
 endif()
 
 file(GLOB POSEGEO_APP_SOURCES CONFIGURE_DEPENDS apps/posegeo/*.cpp)
 add_executable(posegeo_cli ${POSEGEO_APP_SOURCES})
 set_target_properties(posegeo_cli PROPERTIES OUTPUT_NAME posegeo
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(posegeo_cli PRIVATE posegeo CLI11::CLI11 nlohmann_json::nlohmann_json posegeo_flags)
+target_link_libraries(posegeo_cli PRIVATE posegeo_internal CLI11::CLI11 nlohmann_json::nlohmann_json posegeo_flags)
 posegeo_pch(posegeo_cli <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core> <iostream> <string> <vector>)
 
 # `posegeo matrix` and `posegeo knn` under mpirun (src/mpi, apps/posegeo/cluster.hpp):
@@ -128,7 +149,7 @@ option(POSEGEO_MPI "posegeo matrix/knn under mpirun (MPI-IO output)" ${MPI_CXX_F
 if(POSEGEO_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
   file(GLOB POSEGEO_MPI_SOURCES CONFIGURE_DEPENDS src/mpi/*.cpp)
-  posegeo_layer(posegeo_mpi SOURCES ${POSEGEO_MPI_SOURCES} DEPS posegeo_measures posegeo_search MPI::MPI_CXX)
+  posegeo_layer(posegeo_mpi SOURCES ${POSEGEO_MPI_SOURCES} DEPS posegeo_measures posegeo_search posegeo_dataset MPI::MPI_CXX)
   target_include_directories(posegeo_mpi PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src/mpi>)
   target_link_libraries(posegeo_cli PRIVATE posegeo_mpi)
   target_compile_definitions(posegeo_cli PRIVATE POSEGEO_MPI=1)

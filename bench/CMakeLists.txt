@@ -5,7 +5,7 @@ foreach(src ${sources})
   get_filename_component(stem ${src} NAME_WE)
   string(REGEX REPLACE "_bench$" "" name ${stem})
   add_executable(bench_${name} ${src})
-  target_link_libraries(bench_${name} PRIVATE posegeo benchmark::benchmark benchmark::benchmark_main posegeo_flags)
+  target_link_libraries(bench_${name} PRIVATE posegeo_internal benchmark::benchmark benchmark::benchmark_main posegeo_flags)
 endforeach()
 # nanoflann's kd-tree: bench_knn compares it with the dense stage the search uses.
 find_package(nanoflann REQUIRED)

@@ -7,7 +7,7 @@
 #include <exception>
 #include <string>
 
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
 
 namespace posegeo::bench {
 

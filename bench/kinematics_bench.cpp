@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "../src/kinematics/sincos.hpp"
+#include "kinematics/sincos.hpp"
 #include "bench_data.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"

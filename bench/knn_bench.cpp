@@ -8,7 +8,7 @@
 // rate); mismatches = neighbours or distance bits that differ from brute force.
 //   build/bench/bench_knn --benchmark_filter=Stage      # nanoflann vs GEMM (vs FAISS)
 //   build/bench/bench_knn --benchmark_filter=Graph/88   # the 88,000-frame graph
-#include "posegeo/frame_selection.hpp"
+#include "posegeo/dataset/frame_selection.hpp"
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "../src/measures/line_kernel.hpp"
+#include "measures/line_kernel.hpp"
 #include "bench_data.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"

@@ -5,10 +5,9 @@ include(CMakePackageConfigHelpers)
 
 set(POSEGEO_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/posegeo CACHE STRING
     "Where the CMake package files go, relative to the prefix")
-set(_posegeo_install_libs posegeo_core posegeo_kinematics posegeo_measures posegeo_search posegeo_learn posegeo_view)
-if(TARGET posegeo_experiments)
-  list(APPEND _posegeo_install_libs posegeo_experiments)
-endif()
+# posegeo_experiments (the paper's reproduction) and posegeo_internal are not installed.
+set(_posegeo_install_libs posegeo_core posegeo_io posegeo_kinematics posegeo_dataset posegeo_measures posegeo_search
+    posegeo_learn posegeo_view)
 
 # Eigen's alignment of heap blocks (EIGEN_MAX_ALIGN_BYTES) follows the instruction set,
 # and code that shares Eigen objects must agree on it: a consumer of a -march=native
@@ -37,7 +36,7 @@ install(FILES ${PROJECT_BINARY_DIR}/posegeoConfig.cmake ${PROJECT_BINARY_DIR}/po
 # pkg-config: the libraries in link order, then what they need (Ceres is a shared
 # library on Debian and brings its own dependencies).
 set(POSEGEO_PC_LIBS "")
-foreach(lib IN ITEMS posegeo_experiments posegeo_view posegeo_learn posegeo_search posegeo_measures posegeo_kinematics posegeo_core)
+foreach(lib IN ITEMS posegeo_view posegeo_learn posegeo_search posegeo_measures posegeo_dataset posegeo_kinematics posegeo_io posegeo_core)
   if(TARGET ${lib})
     string(APPEND POSEGEO_PC_LIBS " -l${lib}")
   endif()

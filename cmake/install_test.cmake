@@ -44,6 +44,30 @@ foreach(want "joints 31, dofs 56" "F root" "distance geodesic-approx frame 0 to 
   endif()
 endforeach()
 
+# The example's distances are the installed CLI's on the same pair (16_35 frame 0 and 120).
+file(GLOB data_dirs ${SOURCE}/data/cmu ${SOURCE}/../shared/data/cmu)
+if(DEFINED ENV{POSEGEO_DATA})
+  list(PREPEND data_dirs $ENV{POSEGEO_DATA})
+endif()
+list(GET data_dirs 0 data)
+set(d16 ${data}/subjects/16)
+run(${prefix}/bin/posegeo distance --asf ${d16}/16.asf ${d16}/16_35.amc.gz@0 ${d16}/16_35.amc.gz@120 --json)
+set(cli_json "${out}")
+foreach(metric angle position spheres geodesic-approx geodesic)
+  string(JSON cli GET "${cli_json}" distances ${metric})
+  string(REGEX MATCH "distance ${metric} frame 0 to 120: ([^\n]+)" line "${cmake_out}")
+  if(NOT line)
+    message(FATAL_ERROR "posegeo_example printed no ${metric} distance:\n${cmake_out}")
+  endif()
+  set(example "${CMAKE_MATCH_1}")
+  # The example prints %.9g: equal to the CLI's to 9 significant digits.
+  execute_process(COMMAND ${PYTHON} -c "import sys; a, b = float(sys.argv[1]), float(sys.argv[2]); sys.exit(abs(a - b) > 1e-8 * max(1.0, abs(b)))"
+                  ${example} ${cli} RESULT_VARIABLE differ)
+  if(NOT differ EQUAL 0)
+    message(FATAL_ERROR "posegeo_example's ${metric} distance ${example} is not the CLI's ${cli}")
+  endif()
+endforeach()
+
 # 2. pkg-config, the same program.
 find_program(PKG_CONFIG pkg-config)
 if(PKG_CONFIG)

@@ -8,20 +8,32 @@
 #include <numeric>
 
 #include "posegeo/error.hpp"
-#include "posegeo/io/amc.hpp"
-#include "posegeo/io/asf.hpp"
 #include "posegeo/threads.hpp"
 
 namespace posegeo::experiments {
 
 DataSet::DataSet(std::string dir) : dir_(std::move(dir)), manifest_(read_manifest(dir_)) {
-  motions_.resize(manifest_.size());
+  motions_.assign(manifest_.size(), nullptr);
+}
+
+MotionLoader& DataSet::loader_of(int row) {
+  const ManifestEntry& e = entry(row);
+  auto& l = loaders_[{e.asf, e.fps}];
+  if (!l) {
+    skeleton(e.asf);  // every loader of an ASF reads onto its one model (experiments compare models by address)
+    LoadOptions o;
+    o.source_fps = e.fps;
+    l = std::make_unique<MotionLoader>(skeletons_.at(e.asf), o);
+  }
+  return *l;
 }
 
 const Skeleton& DataSet::skeleton(const std::string& asf) {
   auto it = skeletons_.find(asf);
-  if (it == skeletons_.end())
-    it = skeletons_.emplace(asf, std::make_unique<Skeleton>(read_asf(path(asf)))).first;
+  if (it == skeletons_.end()) {
+    MotionLoader one(LoadOptions{path(asf), std::nullopt});
+    it = skeletons_.emplace(asf, one.shared_model()).first;
+  }
   return *it->second;
 }
 
@@ -29,17 +41,16 @@ void DataSet::load(const std::vector<int>& rows, int threads) {
   std::vector<int> todo;
   for (int r : rows)
     if (!loaded(r) && std::find(todo.begin(), todo.end(), r) == todo.end()) todo.push_back(r);
-  // Skeletons first (the map is not safe to grow from several threads).
-  std::vector<const Skeleton*> skel(todo.size());
-  for (std::size_t i = 0; i < todo.size(); ++i) skel[i] = &skeleton_of(todo[i]);
+  // Loaders and their models first (the maps are not safe to grow from several threads).
+  std::vector<MotionLoader*> loader(todo.size());
+  for (std::size_t i = 0; i < todo.size(); ++i) loader[i] = &loader_of(todo[i]);
 
   std::vector<std::exception_ptr> errors(todo.size());
   const int n = static_cast<int>(todo.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (int i = 0; i < n; ++i) {
     try {
-      const ManifestEntry& e = manifest_[todo[i]];
-      motions_[todo[i]] = std::make_unique<Motion>(read_amc(path(e.file), *skel[i], e.fps));
+      motions_[todo[i]] = &loader[i]->motion(path(manifest_[todo[i]].file));
     } catch (...) {
       errors[i] = std::current_exception();
     }

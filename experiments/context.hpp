@@ -10,7 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
+#include "posegeo/dataset/motion_loader.hpp"
 #include "posegeo/measures.hpp"
 #include "posegeo/motion.hpp"
 #include "posegeo/pairwise.hpp"
@@ -19,6 +20,9 @@
 
 namespace posegeo::experiments {
 
+// The data folder through the data-set layer: each trial is read by the library's
+// one loading path (MotionLoader, onto its own ASF, at the manifest's frame rate),
+// so the experiments have no reader of their own.
 class DataSet {
  public:
   explicit DataSet(std::string dir);
@@ -44,10 +48,14 @@ class DataSet {
   const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
+  // The loader of a trial: one per (ASF, frame rate), made before any parallel read.
+  MotionLoader& loader_of(int row);
+
   std::string dir_;
   std::vector<ManifestEntry> manifest_;
-  std::map<std::string, std::unique_ptr<Skeleton>> skeletons_;
-  std::vector<std::unique_ptr<Motion>> motions_;
+  std::map<std::pair<std::string, double>, std::unique_ptr<MotionLoader>> loaders_;
+  std::map<std::string, std::shared_ptr<const Skeleton>> skeletons_;
+  std::vector<const Motion*> motions_;  // owned by the loaders
   std::vector<std::string> warnings_;
 };
 

@@ -3,7 +3,7 @@
 #include <chrono>
 
 #include "posegeo/pairwise.hpp"
-#include "posegeo/pose_set.hpp"
+#include "posegeo/dataset/pose_set.hpp"
 
 namespace posegeo::experiments {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "context.hpp"
-#include "posegeo/frame_selection.hpp"
+#include "posegeo/dataset/frame_selection.hpp"
 
 namespace posegeo::experiments {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "posegeo/frame_selection.hpp"
+#include "posegeo/dataset/frame_selection.hpp"
 #include "experiments.hpp"
 #include "posegeo/learn/mds.hpp"
 #include "posegeo/learn/silhouette.hpp"

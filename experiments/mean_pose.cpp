@@ -8,7 +8,7 @@
 #include <cctype>
 #include <cmath>
 
-#include "posegeo/frame_selection.hpp"
+#include "posegeo/dataset/frame_selection.hpp"
 #include "experiments.hpp"
 #include "mean_pose.hpp"
 #include "posegeo/kinematics.hpp"

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
 
 namespace posegeo::experiments {
 

@@ -7,7 +7,7 @@
 #include <numeric>
 
 #include "experiments.hpp"
-#include "../src/view/view.hpp"  // the viewer layer is private (its scene data is JSON)
+#include "view/view.hpp"  // private (src/): the scene data is JSON
 
 namespace posegeo::experiments {
 

@@ -33,7 +33,7 @@ set(POSEGEO_FUZZ_TARGETS asf amc bvh pose_ref)
 foreach(t IN LISTS POSEGEO_FUZZ_TARGETS)
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_include_directories(fuzz_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-  target_link_libraries(fuzz_${t} PRIVATE posegeo_core posegeo_flags)
+  target_link_libraries(fuzz_${t} PRIVATE posegeo_io posegeo_flags)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
 # fuzz_asf also runs forward kinematics on every skeleton it accepts.

@@ -35,7 +35,7 @@ file(GLOB POSEGEO_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*
 set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 pybind11_add_module(_posegeo MODULE ${POSEGEO_PY_SOURCES})
 target_include_directories(_posegeo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(_posegeo PRIVATE posegeo posegeo_flags)
+target_link_libraries(_posegeo PRIVATE posegeo_internal posegeo_flags)
 target_compile_definitions(_posegeo PRIVATE POSEGEO_VERSION="${PROJECT_VERSION}")
 posegeo_pch(_posegeo <pybind11/pybind11.h> <pybind11/numpy.h> <pybind11/stl.h> <Eigen/Core>)
 set_target_properties(_posegeo PROPERTIES

@@ -9,7 +9,10 @@ function(posegeo_test_suite layer lib)
     return()
   endif()
   add_executable(${layer}_tests ${sources})
-  target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+  # common/ for the shared fixtures; the tests root and the project root for the
+  # other suites' and the experiments' and fuzzers' private headers ("kinematics/...", "experiments/...").
+  target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common ${CMAKE_CURRENT_SOURCE_DIR}
+                             ${PROJECT_SOURCE_DIR})
   target_link_libraries(${layer}_tests PRIVATE ${lib} GTest::gtest GTest::gtest_main posegeo_flags)
   target_compile_definitions(${layer}_tests PRIVATE
     POSEGEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -21,13 +24,14 @@ function(posegeo_test_suite layer lib)
                        DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-posegeo_test_suite(io posegeo_core)
-posegeo_test_suite(kinematics posegeo_kinematics)
-posegeo_test_suite(measures posegeo_measures)
-posegeo_test_suite(learn posegeo_learn)
-posegeo_test_suite(search posegeo)
-posegeo_test_suite(experiments posegeo)
-posegeo_test_suite(cli posegeo)
+posegeo_test_suite(io posegeo_internal)
+posegeo_test_suite(kinematics posegeo_internal)
+posegeo_test_suite(dataset posegeo_internal)
+posegeo_test_suite(measures posegeo_internal)
+posegeo_test_suite(learn posegeo_internal)
+posegeo_test_suite(search posegeo_internal)
+posegeo_test_suite(experiments posegeo_internal)
+posegeo_test_suite(cli posegeo_internal)
 if(TARGET cli_tests)
   add_dependencies(cli_tests posegeo_cli)
 endif()
@@ -40,6 +44,12 @@ if(EXISTS /usr/bin/python3)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(bvh_files PROPERTIES
     ENVIRONMENT "POSEGEO_CLI=$<TARGET_FILE:posegeo_cli>;PYTHONDONTWRITEBYTECODE=1" TIMEOUT 600)
+endif()
+
+# Every command's --help against docs/cli.md.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME cli_docs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_docs_test.py)
+  set_tests_properties(cli_docs PROPERTIES ENVIRONMENT "POSEGEO_CLI=$<TARGET_FILE:posegeo_cli>" TIMEOUT 120)
 endif()
 
 # posegeo matrix/knn under mpirun (POSEGEO_MPI): the single process's bytes for 1-3
@@ -72,6 +82,8 @@ add_test(NAME install_consumer
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
                  -DCXX=${CMAKE_CXX_COMPILER} "-DGENERATOR=${CMAKE_GENERATOR}" -DPYTHON=/usr/bin/python3
                  -DWANT_PYTHON=${POSEGEO_PYTHON} -P ${PROJECT_SOURCE_DIR}/cmake/install_test.cmake)
-set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
+# A journey too (ctest -L journeys): install -> examples/cpp -> the CLI's numbers.
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 900 LABELS journeys)
 
 add_subdirectory(viewer)
+add_subdirectory(journeys)

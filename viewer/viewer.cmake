@@ -20,7 +20,7 @@ endif()
 
 file(GLOB POSEGEO_VIEW_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/view/*.cpp)
 posegeo_layer(posegeo_view SOURCES ${POSEGEO_VIEW_SOURCES}
-              DEPS posegeo_measures posegeo_learn $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+              DEPS posegeo_measures posegeo_learn posegeo_dataset $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 add_dependencies(posegeo_view posegeo_viewer_page)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/view/page_blob.cpp PROPERTIES
   OBJECT_DEPENDS ${POSEGEO_VIEWER_PAGE}

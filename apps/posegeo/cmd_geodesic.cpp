@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "measure_args.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/geodesic.hpp"
 #include "posegeo/io/amc.hpp"
@@ -15,11 +16,9 @@ namespace {
 
 struct GeodesicArgs {
   LoadArgs load;
+  MeasureArgs measure;
   std::string a, b, out;
-  int segments = 10;
-  double max_seconds = 0;
-  double regularization = GeodesicOptions{}.regularization;
-  bool limits = false, line = false, json = false;
+  bool line = false, json = false;
 };
 
 bool ends_with(const std::string& s, const std::string& e) {
@@ -30,6 +29,7 @@ void run_geodesic(const GeodesicArgs& args) {
   const bool bvh = ends_with(args.out, ".bvh");
   if (!bvh && !ends_with(args.out, ".amc") && !ends_with(args.out, ".amc.gz"))
     throw UsageError("--out " + args.out + ": expected a .amc, .amc.gz or .bvh path");
+  const MeasureSpec spec = geodesic_spec(args.measure);
   check_outputs({args.out}, {args.a, args.b}, args.load);
   MotionLoader loader = make_loader(args.load);
   const Skeleton& s = loader.model(parse_pose_ref(args.a).file);
@@ -38,12 +38,7 @@ void run_geodesic(const GeodesicArgs& args) {
                      " is a BVH model (write .bvh)");
   const Eigen::VectorXd a = loader.pose(args.a), b = loader.pose(args.b);
 
-  GeodesicOptions o;
-  o.segments = args.segments;
-  o.limits = args.limits;
-  o.max_seconds = args.max_seconds;
-  o.regularization = args.regularization;
-  Geodesic g = geodesic(s, a, b, o);
+  Geodesic g = geodesic(s, a, b, geodesic_options(spec));
   const std::vector<std::string> inputs = {s.source, args.a, args.b};
   require_finite(g.summary.length, "the geodesic's length", inputs);
   require_finite(g.summary.line_length, "the straight line's length", inputs);
@@ -53,7 +48,7 @@ void run_geodesic(const GeodesicArgs& args) {
   Motion m;
   m.source = args.out;
   m.fps = loader.frame(args.a).first->fps;
-  m.theta = args.line ? straight_line(a, b, args.segments) : g.curve;
+  m.theta = args.line ? straight_line(a, b, spec.segments) : g.curve;
   m.root = RowMatrixXd::Zero(m.theta.rows(), 6);
   for (int i = 0; i < m.theta.rows(); ++i) m.frame_numbers.push_back(i + 1);
   if (bvh)
@@ -62,8 +57,8 @@ void run_geodesic(const GeodesicArgs& args) {
     write_amc(args.out, m, s);
 
   Json out = summary_json(g.summary);
-  out["segments"] = args.segments;
-  out["regularization"] = args.regularization;
+  out["segments"] = spec.segments;
+  out["regularization"] = spec.geodesic.regularization;
   out["curve"] = args.line ? "line" : "geodesic";
   out["out"] = args.out;
   if (args.json) {
@@ -71,7 +66,7 @@ void run_geodesic(const GeodesicArgs& args) {
     return;
   }
   std::cout << "geodesic length " << g.summary.length << " (line " << g.summary.line_length << ", ratio "
-            << g.summary.ratio << ", " << g.summary.iterations << " iterations, " << g.summary.status
+            << g.summary.ratio << ", " << g.summary.iterations << " iterations, " << geodesic_status_name(g.summary.status)
             << ")\nwrote " << m.theta.rows() << " frames of the " << (args.line ? "straight line" : "geodesic")
             << " to " << args.out << '\n';
 }
@@ -84,11 +79,8 @@ void add_geodesic(CLI::App& app) {
   add_load_options(cmd, a->load, "Reference model, .asf or .bvh (default: POSE_A's own)");
   cmd->add_option("pose_a", a->a, "First pose, FILE@INDEX (0-based)")->required();
   cmd->add_option("pose_b", a->b, "Second pose, FILE@INDEX")->required();
-  add_segments_option(cmd, a->segments);
+  add_measure_options(cmd, a->measure, Metrics::None);
   cmd->add_option("--out", a->out, "Output motion: .amc, .amc.gz or .bvh")->required();
-  cmd->add_flag("--limits", a->limits, "Keep the geodesic inside the ASF joint limits");
-  add_max_seconds_option(cmd, a->max_seconds);
-  add_regularization_option(cmd, a->regularization);
   cmd->add_flag("--line", a->line, "Write the straight line in angle space instead");
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->callback([a] { run_geodesic(*a); });

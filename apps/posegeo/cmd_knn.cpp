@@ -12,13 +12,15 @@
 #include "cluster.hpp"
 #include "commands.hpp"
 #include "common.hpp"
-#include "posegeo/data_path.hpp"
+#include "measure_args.hpp"
+#include "posegeo/dataset/data_path.hpp"
+#include "posegeo/dataset/knn_files.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/io/npy.hpp"
 #include "posegeo/io/text_file.hpp"
 #include "posegeo/knn.hpp"
 #include "posegeo/pose_ref.hpp"
-#include "posegeo/pose_set.hpp"
+#include "posegeo/dataset/pose_set.hpp"
 #include "progress.hpp"
 
 namespace posegeo::cli {
@@ -28,11 +30,12 @@ namespace {
 struct KnnArgs {
   LoadArgs load;
   FrameArgs frames;
-  std::string metric, out;
+  MeasureArgs measure;
+  std::string out;
   std::vector<std::string> motions, queries;
-  int k = 10, segments = 10, threads = 0;
+  int k = 10, threads = 0;
   long window = -1;
-  bool limits = false, json = false, exclude_trial = false;
+  bool json = false, exclude_trial = false;
 };
 
 // Labels and descriptions of the CMU manifest, by trial; empty where there is none.
@@ -51,6 +54,7 @@ std::string canonical(const std::string& path) {
   return ec ? path : p.string();
 }
 
+// Manifest labels are free text: a TAB or line break in one becomes a space.
 std::string tsv_field(std::string s) {
   for (char& c : s)
     if (c == '\t' || c == '\n' || c == '\r') c = ' ';
@@ -58,10 +62,12 @@ std::string tsv_field(std::string s) {
 }
 
 void run_knn(const KnnArgs& args) {
-  const Metric metric = parse_metric(args.metric);
+  const Metric metric = one_metric(args.measure);
+  const MeasureSpec spec = measure_spec(args.measure, metric);
   if (args.exclude_trial && args.window >= 0) throw UsageError("give --exclude-trial or --exclude-window, not both");
-  const std::string f_idx = args.out + ".indices.npy", f_dist = args.out + ".distances.npy",
-                    f_rows = args.out + ".rows.tsv";
+  const KnnPaths paths = knn_paths(args.out);
+  const std::string &f_idx = paths.indices, &f_dist = paths.distances, &f_rows = paths.rows;
+  for (const std::string& m : args.motions) check_tsv_field(m, "file name");  // before any work
   {
     std::vector<std::string> inputs = args.motions;
     inputs.insert(inputs.end(), args.queries.begin(), args.queries.end());
@@ -82,10 +88,8 @@ void run_knn(const KnnArgs& args) {
   for (std::size_t k = 0; k < args.motions.size(); ++k) motion_of.emplace(canonical(args.motions[k]), k);
 
   KnnOptions o;
+  static_cast<MeasureSpec&>(o) = spec;  // the whole measure, as `matrix` takes it
   o.k = args.k;
-  o.metric = metric;
-  o.segments = args.segments;
-  o.limits = args.limits;
   o.threads = resolve_threads(args.threads);
   const bool exclude = args.exclude_trial || args.window >= 0;
   o.window = args.exclude_trial ? -1 : args.window;
@@ -146,9 +150,7 @@ void run_knn(const KnnArgs& args) {
     inputs.insert(inputs.begin(), s.source);
     require_finite(r.distances, "a k-NN distance", inputs);
   }
-  const std::string tsv = db.labels_tsv();
-  if (writes_outputs())
-    write_files_atomic({{f_idx, npy_bytes(r.indices)}, {f_dist, npy_bytes(r.distances)}, {f_rows, tsv}});
+  if (writes_outputs()) write_knn_files(args.out, r.indices, r.distances, row_labels(db));
 
   Json out = {{"queries", nq},
               {"k", args.k},
@@ -157,12 +159,15 @@ void run_knn(const KnnArgs& args) {
               {"pairs_total", r.pairs_total},
               {"seconds", seconds},
               {"n", db.rows.size()},
-              {"segments", args.segments},
+              {"segments", spec.segments},
+              {"regularization", spec.geodesic.regularization},
               {"threads", o.threads},
               {"ranks", ranks()},
               {"indices", f_idx},
               {"distances", f_dist},
               {"rows", f_rows}};
+  // The exact geodesic's solves that were evaluated, by status (one process: a rank counts its own).
+  if (metric == Metric::Geodesic && !in_job()) out["geodesic_status_counts"] = r.geodesic_status_counts;
   if (args.json) {
     print_json(out);
     return;
@@ -202,8 +207,7 @@ void add_knn(CLI::App& app) {
                   "default: every database row (k-NN graph)")
       ->expected(1, -1);
   cmd->add_option("--k", a->k, "Neighbours per query")->required()->check(CLI::PositiveNumber);
-  cmd->add_option("--metric", a->metric, "angle, position, spheres, geodesic-approx or geodesic")->required();
-  add_segments_option(cmd, a->segments);
+  add_measure_options(cmd, a->measure, Metrics::One);
   auto* trial = cmd->add_flag("--exclude-trial", a->exclude_trial, "No neighbours from the query's own motion");
   cmd->add_option("--exclude-window", a->window,
                   "No neighbours within +-W frames (source frame indices) of the query in its own motion")
@@ -212,7 +216,6 @@ void add_knn(CLI::App& app) {
   add_frame_options(cmd, a->frames);
   cmd->add_option("--out", a->out, "Output prefix: PREFIX.indices.npy, PREFIX.distances.npy, PREFIX.rows.tsv")
       ->required();
-  cmd->add_flag("--limits", a->limits, "Geodesic inside the ASF joint limits");
   add_threads_option(cmd, a->threads);
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->callback([a] { as_job([&] { run_knn(*a); }); });

@@ -2,10 +2,12 @@
 #include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <map>
 
 #include "cluster.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "measure_args.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/geodesic.hpp"
 #include "posegeo/io/npy.hpp"
@@ -13,7 +15,8 @@
 #include "posegeo/limits.hpp"
 #include "posegeo/io/text_file.hpp"
 #include "posegeo/pairwise.hpp"
-#include "posegeo/pose_set.hpp"
+#include "posegeo/dataset/pose_set.hpp"
+#include "posegeo/dataset/rows_tsv.hpp"
 #include "progress.hpp"
 
 namespace posegeo::cli {
@@ -23,12 +26,11 @@ namespace {
 struct MatrixArgs {
   LoadArgs load;
   FrameArgs frames;
-  std::string metric, out, labels;
+  MeasureArgs measure;
+  std::string out, labels;
   std::vector<std::string> motions;
-  int segments = 10, threads = 0;
-  double max_seconds = 0;
-  double regularization = GeodesicOptions{}.regularization;
-  bool limits = false, json = false;
+  int threads = 0;
+  bool json = false;
 };
 
 // The output of one metric: OUT itself for a single metric, else OUT with the
@@ -39,13 +41,17 @@ std::string out_path(const std::string& out, Metric m, bool several) {
 }
 
 void run_matrix(const MatrixArgs& args) {
-  const std::vector<Metric> metrics = parse_metric_list(args.metric);
+  const std::vector<Metric> metrics = metric_list(args.measure);
+  for (Metric m : metrics) measure_spec(args.measure, m);  // every option checked before any work
   const bool several = metrics.size() > 1;
   if (args.out.size() < 4 || args.out.compare(args.out.size() - 4, 4, ".npy") != 0)
     throw UsageError("--out " + args.out + ": expected a .npy path");
   std::vector<std::string> paths;
   for (Metric m : metrics) paths.push_back(out_path(args.out, m, several));
-  if (!args.labels.empty()) paths.push_back(args.labels);
+  if (!args.labels.empty()) {
+    paths.push_back(args.labels);
+    for (const std::string& m : args.motions) check_tsv_field(m, "file name");  // before any work
+  }
   check_outputs(paths, args.motions, args.load);
   // Under mpirun the matrices go through MPI-IO into a temporary that rank 0 renames:
   // a regular file only (a symlink's target, as OutputFiles writes it), never a device.
@@ -84,17 +90,15 @@ void run_matrix(const MatrixArgs& args) {
   double seconds = 0;
   OutputFiles files;  // every output of this process published together, once all are complete
   Eigen::MatrixXd D;  // the one n x n buffer (single process)
+  std::map<std::string, long> status_counts;  // the exact geodesic's solves, by status (one process)
   std::vector<std::string> inputs = args.motions;
   inputs.insert(inputs.begin(), s.source);
   for (std::size_t k = 0; k < metrics.size(); ++k) {
     const Metric metric = metrics[k];
     Progress progress("matrix " + std::string(metric_name(metric)), pairs);
     PairwiseOptions o;
-    o.metric = metric;
-    o.segments = args.segments;
-    o.limits = args.limits;
-    o.geodesic.max_seconds = args.max_seconds;
-    o.geodesic.regularization = args.regularization;
+    static_cast<MeasureSpec&>(o) = measure_spec(args.measure, metric);
+    if (metric == Metric::Geodesic && !in_job()) o.geodesic_status_counts = &status_counts;
     o.threads = threads;
     o.progress = [&](std::size_t done, std::size_t) { progress.update(done); };
     if (in_job()) {  // under mpirun: every rank its blocks, one .npy written with MPI-IO (cluster.hpp)
@@ -112,12 +116,12 @@ void run_matrix(const MatrixArgs& args) {
     }
     outs[std::string(metric_name(metric))] = paths[k];
   }
-  if (!args.labels.empty() && writes_outputs()) files.write(files.open(args.labels), set.labels_tsv());
+  if (!args.labels.empty() && writes_outputs()) files.write(files.open(args.labels), rows_tsv(set, args.labels));
   files.publish();
 
   Json out = {{"n", n},
-              {"metric", several ? args.metric : std::string(metric_name(metrics.front()))},
-              {"segments", args.segments},
+              {"metric", several ? args.measure.metric : std::string(metric_name(metrics.front()))},
+              {"segments", args.measure.segments},
               {"pairs", pairs},
               {"seconds", seconds},
               {"pairs_per_second", seconds > 0 ? static_cast<double>(pairs * metrics.size()) / seconds : 0.0},
@@ -125,8 +129,10 @@ void run_matrix(const MatrixArgs& args) {
               {"ranks", ranks()},
               {"out", several ? Json(outs) : Json(args.out)}};
   if (!args.labels.empty()) out["labels"] = args.labels;
-  if (std::find(metrics.begin(), metrics.end(), Metric::Geodesic) != metrics.end())
-    out["regularization"] = args.regularization;
+  if (std::find(metrics.begin(), metrics.end(), Metric::Geodesic) != metrics.end()) {
+    out["regularization"] = args.measure.regularization;
+    if (!in_job()) out["geodesic_status_counts"] = status_counts;
+  }
   if (args.json) {
     print_json(out);
     return;
@@ -144,16 +150,10 @@ void add_matrix(CLI::App& app) {
   auto* cmd = app.add_subcommand("matrix", "Distance matrix over the frames of motions (.npy)");
   add_load_options(cmd, a->load);
   cmd->add_option("motions", a->motions, "Motion files (.amc, .amc.gz, .bvh)")->required();
-  cmd->add_option("--metric", a->metric,
-                  "angle, position, spheres, geodesic-approx, geodesic, a comma list of them, or all")
-      ->required();
-  add_segments_option(cmd, a->segments);
+  add_measure_options(cmd, a->measure, Metrics::List);
   add_frame_options(cmd, a->frames);
   cmd->add_option("--out", a->out, "Output matrix, float64 .npy (several metrics: OUT.<metric>.npy)")->required();
   cmd->add_option("--labels", a->labels, "Also write row, file, index, time, trial of every row (.tsv)");
-  cmd->add_flag("--limits", a->limits, "Geodesic inside the ASF joint limits");
-  add_max_seconds_option(cmd, a->max_seconds);
-  add_regularization_option(cmd, a->regularization);
   add_threads_option(cmd, a->threads);
   cmd->add_flag("--json", a->json, "Print one JSON object");
   cmd->callback([a] { as_job([&] { run_matrix(*a); }); });

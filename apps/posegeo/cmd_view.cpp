@@ -6,10 +6,11 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "measure_args.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/kinematics.hpp"
 #include "posegeo/pose_ref.hpp"
-#include "../../src/view/view.hpp"  // the viewer layer is private (its scene data is JSON)
+#include "view/view.hpp"  // the viewer layer's scene data is JSON: private (src/, posegeo_internal)
 
 namespace posegeo::cli {
 
@@ -17,11 +18,12 @@ namespace {
 
 struct ViewArgs {
   LoadArgs load;
-  std::string out, metric = "geodesic-approx", knn, show, title;
+  MeasureArgs measure;  // between, embedding
+  std::string out, metric, knn, show, title;  // metric: neighbours' label
   std::vector<std::string> inputs, queries;
   double fps = 0;
-  int segments = 10, stride = 0, threads = 0, max_queries = 50;
-  bool limits = false, pose_only = false, json = false;
+  int stride = 0, threads = 0, max_queries = 50;
+  bool pose_only = false, json = false;
 };
 
 // A motion's drawing skeleton and joint positions of every `step`-th frame, on its
@@ -105,11 +107,10 @@ void run_between(const ViewArgs& a) {
   const Skeleton& s = loader.model(parse_pose_ref(a.inputs[0]).file);
   const Eigen::VectorXd p = loader.pose(a.inputs[0]), q = loader.pose(a.inputs[1]);
   view::BetweenOptions o;
-  o.segments = a.segments;
-  o.limits = a.limits;
+  static_cast<MeasureSpec&>(o) = geodesic_spec(a.measure);
   view::Json data = view::between_scene(s, p, q, base_name(a.inputs[0]), base_name(a.inputs[1]), o);
   const auto& L = data["lengths"];
-  finish(a, data, {{"scene", "between"}, {"segments", a.segments}, {"length_line", L["line"]},
+  finish(a, data, {{"scene", "between"}, {"segments", o.segments}, {"length_line", L["line"]},
                    {"length_geodesic", L["geodesic"]}, {"ratio", L["ratio"]}, {"bound", L["bound"]}});
 }
 
@@ -134,11 +135,10 @@ void run_embedding(const ViewArgs& a) {
     groups.push_back(std::move(g));
   }
   view::EmbeddingOptions o;
-  o.metric = parse_metric(a.metric);
-  o.segments = a.segments;
+  static_cast<MeasureSpec&>(o) = measure_spec(a.measure, one_metric(a.measure));
   o.threads = resolve_threads(a.threads);
   view::Json data = view::embedding_scene(s, groups, o);
-  finish(a, data, {{"scene", "embedding"}, {"metric", a.metric}, {"points", n},
+  finish(a, data, {{"scene", "embedding"}, {"metric", metric_name(o.metric)}, {"points", n},
                    {"first_component_share", data["first_component_share"]}});
 }
 
@@ -172,7 +172,7 @@ std::vector<long> parse_show(const std::string& text, long count, int max_querie
 
 void run_neighbours(const ViewArgs& a) {
   check_out(a);
-  const view::KnnFiles k = view::read_knn(a.knn);
+  const KnnFiles k = read_knn_files(a.knn);  // rows' files come back usable from here
   if (k.rows.empty()) throw InputError(a.knn + ".rows.tsv", 0, "no database rows");
   const long q = k.indices.rows();
   if (!a.queries.empty() && static_cast<long>(a.queries.size()) != q)
@@ -182,36 +182,19 @@ void run_neighbours(const ViewArgs& a) {
     throw InputError(a.knn + ".indices.npy", 0,
                      std::to_string(q) + " queries but " + std::to_string(k.rows.size()) +
                          " database rows: give the queries' poses with --query");
-  // rows.tsv names files as knn was given them: relative to where knn ran, which is usually
-  // here; otherwise relative to the knn files' folder.
-  auto resolve = [&](const std::string& file) {
-    namespace fs = std::filesystem;
-    const fs::path p(file), beside = fs::path(a.knn).parent_path() / p;
-    return (p.is_relative() && !fs::exists(p) && fs::exists(beside)) ? beside.string() : file;
-  };
   MotionLoader loader = make_loader(a.load);
-  const Skeleton& s = loader.model(resolve(k.rows.front().file));
-  auto pose_of = [&](const std::string& file, long index) {
-    return loader.pose(resolve(file) + "@" + std::to_string(index));
-  };
-  std::vector<view::NeighbourQuery> queries;
-  for (long qi : parse_show(a.show, q, a.max_queries)) {
-    view::NeighbourQuery nq;
-    if (a.queries.empty()) {
-      const auto& r = k.rows[static_cast<std::size_t>(qi)];
-      nq.label = "row " + std::to_string(qi) + ": " + base_name(r.file) + " @ " + std::to_string(r.index);
-      nq.theta = pose_of(r.file, r.index);
-    } else {
-      nq.label = base_name(a.queries[static_cast<std::size_t>(qi)]);
-      nq.theta = loader.pose(a.queries[static_cast<std::size_t>(qi)]);
+  const Skeleton& s = loader.model(k.rows.front().file);
+  RowMatrixXd query_thetas;
+  std::vector<std::string> query_labels;
+  if (!a.queries.empty()) {
+    query_thetas.resize(q, s.dofs);
+    for (long i = 0; i < q; ++i) {
+      query_thetas.row(i) = loader.pose(a.queries[static_cast<std::size_t>(i)]).transpose();
+      query_labels.push_back(base_name(a.queries[static_cast<std::size_t>(i)]));
     }
-    for (long j = 0; j < k.indices.cols(); ++j) {
-      const long row = static_cast<long>(k.indices(qi, j));
-      const auto& r = k.rows[static_cast<std::size_t>(row)];
-      nq.neighbours.push_back({row, r.file, r.index, k.distances(qi, j), pose_of(r.file, r.index)});
-    }
-    queries.push_back(std::move(nq));
   }
+  const std::vector<view::NeighbourQuery> queries =
+      view::neighbour_queries(k, loader, parse_show(a.show, q, a.max_queries), query_thetas, query_labels);
   view::Json data = view::neighbours_scene(s, queries, a.metric, a.knn);
   finish(a, data, {{"scene", "neighbours"}, {"queries", queries.size()}, {"k", k.indices.cols()}});
 }
@@ -242,16 +225,14 @@ void add_view(CLI::App& app) {
     auto a = std::make_shared<ViewArgs>();
     auto* cmd = common(view->add_subcommand("between", "The straight line in angles and the geodesic between two poses"), a);
     cmd->add_option("poses", a->inputs, "Two poses, FILE@INDEX FILE@INDEX")->required()->expected(2);
-    add_segments_option(cmd, a->segments);
-    cmd->add_flag("--limits", a->limits, "Keep the geodesic inside the ASF joint limits");
+    add_measure_options(cmd, a->measure, Metrics::None);
     cmd->callback([a] { run_between(*a); });
   }
   {
     auto a = std::make_shared<ViewArgs>();
     auto* cmd = common(view->add_subcommand("embedding", "2-D classical MDS of frames under a measure"), a);
     cmd->add_option("motions", a->inputs, "Motion files (.amc, .amc.gz, .bvh)")->required();
-    cmd->add_option("--metric", a->metric, "angle, position, spheres, geodesic-approx (default) or geodesic");
-    add_segments_option(cmd, a->segments);
+    add_measure_options(cmd, a->measure, Metrics::One, "geodesic-approx");
     cmd->add_option("--fps", a->fps, "Keep frames at this rate (source rate / F); default 12 unless --stride")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--stride", a->stride, "Keep every K-th frame")->check(CLI::PositiveNumber);
@@ -263,7 +244,6 @@ void add_view(CLI::App& app) {
   }
   {
     auto a = std::make_shared<ViewArgs>();
-    a->metric.clear();
     auto* cmd = common(view->add_subcommand("neighbours", "Queries and their k nearest frames, from `posegeo knn` files"), a);
     cmd->add_option("--knn", a->knn, "PREFIX of knn's PREFIX.indices.npy, PREFIX.distances.npy, PREFIX.rows.tsv")
         ->required();

@@ -92,7 +92,7 @@ namespace posegeo::cli {
 Json summary_json(const GeodesicSummary& s) {
   return {{"length", s.length},         {"line_length", s.line_length}, {"ratio", s.ratio},
           {"energy", s.energy},         {"line_energy", s.line_energy}, {"iterations", s.iterations},
-          {"converged", s.converged},   {"status", s.status},           {"seconds", s.seconds},
+          {"converged", s.converged},   {"status", geodesic_status_name(s.status)},           {"seconds", s.seconds},
           {"regularization_weight", s.regularization_weight}};
 }
 

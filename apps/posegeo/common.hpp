@@ -10,9 +10,9 @@
 #include <optional>
 #include <string>
 
-#include "posegeo/frame_selection.hpp"
+#include "posegeo/dataset/frame_selection.hpp"
 #include "posegeo/motion.hpp"
-#include "posegeo/motion_loader.hpp"
+#include "posegeo/dataset/motion_loader.hpp"
 #include "posegeo/skeleton.hpp"
 #include "posegeo/threads.hpp"
 

@@ -3,7 +3,7 @@
 //   posegeo_example [SUBJECT.asf TRIAL.amc[.gz]]
 // Without arguments it takes subject 16's trial 16_35 from the CMU data, found as the
 // command line finds it (--data, $POSEGEO_DATA, ./data/cmu, ../shared/data/cmu).
-#include <posegeo/data_path.hpp>
+#include <posegeo/dataset/data_path.hpp>
 #include <posegeo/error.hpp>
 #include <posegeo/io/amc.hpp>
 #include <posegeo/io/asf.hpp>

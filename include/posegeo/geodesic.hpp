@@ -78,7 +78,19 @@ struct GeodesicOptions {
   double regularization = 1e-7;
   // Checks the options; on failure writes the reason to *error (if given) and returns false.
   bool IsValid(std::string* error) const;
+  bool operator==(const GeodesicOptions&) const = default;
 };
+
+// How a solve ended (GeodesicSummary::status); JSON and Python give its name.
+enum class GeodesicStatus {
+  Converged,       // a tolerance was met, or nothing was left to move (N = 1, or F constant along the line)
+  MaxIterations,   // max_iterations steps
+  TimeLimit,       // max_seconds
+  IdenticalPoses,  // a == b: the constant curve, no solve
+  Failed           // the solver gave up, or its curve had more energy than the line (then returned)
+};
+// "converged", "max_iterations", "time_limit", "identical_poses", "failed".
+std::string_view geodesic_status_name(GeodesicStatus status);
 
 struct GeodesicSummary {
   double length = 0;       // Σ ‖F(θₙ₋₁) − F(θₙ)‖ along the geodesic
@@ -92,11 +104,7 @@ struct GeodesicSummary {
   int successful_steps = 0;  // of those, the accepted ones
   double regularization_weight = 0;  // ε·s of the term used (0 without it)
   bool converged = false;
-  // "converged" (a tolerance was met, or nothing was left to move: N = 1, or F
-  // constant along the line), "max_iterations", "time_limit" (max_seconds), "identical_poses" (a == b: the
-  // constant curve, no solve), "failed" (the solver gave up, or its curve had more
-  // energy than the line, which is then returned).
-  std::string status;
+  GeodesicStatus status = GeodesicStatus::Failed;  // (geodesic_status_name)
   std::string message;     // the solver's own words
   double seconds = 0;      // the solve alone
 };

@@ -17,7 +17,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "posegeo/measures.hpp"
@@ -25,14 +27,15 @@
 #include "posegeo/skeleton.hpp"
 
 namespace posegeo {
+namespace detail {
+struct KnnIndexAccess;
+}
 
-using RowMatrixXi64 = Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-struct KnnOptions {
+// The measure (MeasureSpec: metric, segments, limits, the geodesic's options,
+// the same as a matrix takes) and the search's own settings.
+struct KnnOptions : MeasureSpec {
   int k = 10;
-  Metric metric = Metric::GeodesicApprox;
-  int segments = 10;    // geodesic-approx, geodesic
-  bool limits = false;  // geodesic only
   int threads = 0;      // 0 = all cores
   // Exclusions, for leave-one-out use. Database row j is never a neighbour of
   // query q when groups[j] == query_groups[q] and, with window ≥ 0, also
@@ -53,6 +56,8 @@ struct KnnResult {
   RowMatrixXd distances;  // queries × k, ascending per row, ties by the smaller index
   std::size_t pairs_evaluated = 0;  // evaluations of the measure
   std::size_t pairs_total = 0;      // (query, database row) pairs brute force evaluates: queries·n (graph: n·(n − 1))
+  // Metric::Geodesic: the status of every solve that was evaluated (GeodesicSummary::status), counted.
+  std::map<std::string, long> geodesic_status_counts;
 };
 
 // A database prepared for many searches: its bound features and their principal
@@ -69,12 +74,13 @@ class KnnIndex {
   // As knn_search / knn_graph below; options.metric must share the index's bound features.
   KnnResult search(const Eigen::Ref<const RowMatrixXd>& queries, const KnnOptions& options) const;
   KnnResult graph(const KnnOptions& options) const;
+
+ private:
   // Rows first… first + count − 1 of that graph (clipped to the database), the
   // same bits as those rows of graph(options): for splitting one graph over
   // processes (the MPI driver, src/mpi). pairs_total counts these rows' pairs.
   KnnResult graph(const KnnOptions& options, Eigen::Index first, Eigen::Index count) const;
-
- private:
+  friend struct detail::KnnIndexAccess;  // the MPI driver's seam (src/search/knn_index_access.hpp)
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

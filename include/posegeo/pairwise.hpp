@@ -17,12 +17,9 @@
 
 namespace posegeo {
 
-struct PairwiseOptions {
-  Metric metric = Metric::GeodesicApprox;
-  int segments = 10;
-  bool limits = false;  // geodesic only
-  // The solver settings of Metric::Geodesic; its segments and limits are the two above.
-  GeodesicOptions geodesic;
+// The measure (MeasureSpec: metric, segments, limits, the geodesic's options)
+// and how to compute its matrix.
+struct PairwiseOptions : MeasureSpec {
   int threads = 0;      // thread_count(threads) (threads.hpp): 0 = $OMP_NUM_THREADS, else all cores
   // Metric::Geodesic, opt-in (default off: every entry is distance()'s bits):
   // each 16 × 16 tile of the output is one task solved row by row from the
@@ -69,24 +66,6 @@ void cross_distances_into(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>
                           const Eigen::Ref<const RowMatrixXd>& b, Eigen::Ref<Eigen::MatrixXd> out,
                           const PairwiseOptions& options = {});
 
-// The symmetric matrix in blocks, for splitting one matrix over processes (the
-// MPI driver, src/mpi): block (row0, col0) holds rows row0… and columns col0… of
-// pairwise_distances(thetas). Only blocks on or above the diagonal (row0 ≤ col0)
-// are listed; the others are their transposes.
-struct MatrixBlock {
-  Eigen::Index row0 = 0, rows = 0, col0 = 0, cols = 0;
-  std::size_t pairs() const;  // distinct pairs the block holds (a diagonal block: rows·(rows − 1)/2)
-};
-// The blocks of edge `edge` (the last row and column of blocks may be smaller)
-// covering the upper triangle of an n × n matrix, the costliest first: the full
-// blocks column by column, then the diagonal blocks.
-std::vector<MatrixBlock> matrix_blocks(Eigen::Index n, Eigen::Index edge);
-// Fills `out` (block.rows × block.cols) with the block of pairwise_distances(s,
-// thetas, options): the same bits, whatever the blocks (each pair's value depends
-// on its two poses only). Arguments are checked as pairwise_distances checks them.
-void pairwise_block_into(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas, const MatrixBlock& block,
-                         Eigen::Ref<Eigen::MatrixXd> out, const PairwiseOptions& options = {});
-
 // Distances of chosen pairs (row i of `a`, row j of `b`), each the same bits as
 // entry (i, j) of cross_distances(a, b) — and of pairwise_distances where a and b
 // are the same rows — for callers that evaluate a few pairs at a time (k-NN
@@ -101,7 +80,9 @@ class PairDistances {
   PairDistances(const PairDistances& base, const Eigen::Ref<const RowMatrixXd>& b);
   ~PairDistances();
   // out[i] = d(a_{rows[i]}, b_col), i < m; one thread; may be called from several threads at once.
-  void evaluate(const std::int64_t* rows, std::size_t m, std::int64_t col, double* out) const;
+  // Metric::Geodesic: `status_counts`, if given, counts each solve's status.
+  void evaluate(const std::int64_t* rows, std::size_t m, std::int64_t col, double* out,
+                std::map<std::string, long>* status_counts = nullptr) const;
 
  private:
   struct Impl;

@@ -118,10 +118,6 @@ struct Skeleton {
   friend const detail::KinematicPlan& detail_plan(const Skeleton& s);
 };
 
-// The evaluation plan of a finalized skeleton (for posegeo's kernels; throws
-// std::logic_error when the skeleton was not finalized).
-const detail::KinematicPlan& detail_plan(const Skeleton& s);
-
 // True when both skeletons have the same bones (by name, same parents by name)
 // with the same dof layout: the condition for reading one's angles onto the other.
 // *why then lists every missing, extra or different joint.

@@ -182,7 +182,7 @@ class PoseSet:
     def frame(self) -> NDArray[np.int64]: ...
     @property
     def time(self) -> NDArray[np.float64]: ...
-    def labels_tsv(self) -> str: ...
+    def labels_tsv(self, path: Optional[PathLike] = None) -> str: ...
     def __len__(self) -> int: ...
 
 def load(
@@ -193,6 +193,9 @@ def load(
     stride: Optional[int] = None,
     source_fps: Optional[float] = None,
     threads: int = 0,
+) -> PoseSet: ...
+def load_rows(
+    path: PathLike, reference: Optional[PathLike] = None, source_fps: Optional[float] = None, threads: int = 0
 ) -> PoseSet: ...
 def load_model(path: PathLike) -> Skeleton: ...
 def load_motion(path: PathLike, reference: Optional[PathLike] = None, source_fps: Optional[float] = None) -> Motion: ...
@@ -221,9 +224,19 @@ def distance(
     metric: str = "geodesic-approx",
     segments: int = 10,
     limits: bool = False,
-) -> float: ...
+    regularization: float = 1e-07,
+    max_seconds: float = 0.0,
+    report: bool = False,
+) -> Union[float, tuple[float, dict[str, Union[float, int, bool, str]]]]: ...
 def distances(
-    skeleton: Skeleton, a: ArrayLike, b: ArrayLike, metrics: str = "all", segments: int = 10, limits: bool = False
+    skeleton: Skeleton,
+    a: ArrayLike,
+    b: ArrayLike,
+    metrics: str = "all",
+    segments: int = 10,
+    limits: bool = False,
+    regularization: float = 1e-07,
+    max_seconds: float = 0.0,
 ) -> dict[str, float]: ...
 def geodesic(
     skeleton: Skeleton,
@@ -251,6 +264,8 @@ def knn(
     metric: str = "geodesic-approx",
     segments: int = 10,
     limits: bool = False,
+    regularization: float = 1e-07,
+    max_seconds: float = 0.0,
     groups: Optional[ArrayLike] = None,
     frames: Optional[ArrayLike] = None,
     query_groups: Optional[ArrayLike] = None,
@@ -275,6 +290,8 @@ def pairwise(
     metric: str = "geodesic-approx",
     segments: int = 10,
     limits: bool = False,
+    regularization: float = 1e-07,
+    max_seconds: float = 0.0,
     threads: int = 0,
     progress: Optional[Callable[[int, int], object]] = None,
 ) -> FloatArray: ...
@@ -285,6 +302,8 @@ def cross(
     metric: str = "geodesic-approx",
     segments: int = 10,
     limits: bool = False,
+    regularization: float = 1e-07,
+    max_seconds: float = 0.0,
     threads: int = 0,
     progress: Optional[Callable[[int, int], object]] = None,
 ) -> FloatArray: ...
@@ -314,6 +333,8 @@ def view(
     b: Optional[ArrayLike] = None,
     segments: int = 10,
     limits: bool = False,
+    regularization: float = 1e-07,
+    max_seconds: float = 0.0,
     metric: str = "geodesic-approx",
     stride: int = 0,
     knn: Optional[PathLike] = None,

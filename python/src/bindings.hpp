@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "posegeo/motion.hpp"
+#include "posegeo/measures.hpp"
 #include "posegeo/skeleton.hpp"
 
 namespace posegeo::python {
@@ -87,6 +88,11 @@ py::array int_array(const std::vector<int>& v);
 [[noreturn]] void value_error(const std::string& message);
 
 // Registration of each part of the module (one file each).
+// The measure keyword arguments that every measuring call takes (metric,
+// segments, limits, regularization, max_seconds: the CLI's shared flags, the
+// same defaults) as the library's one MeasureSpec, checked (ValueError).
+MeasureSpec measure_spec_of(Metric metric, int segments, bool limits, double regularization, double max_seconds);
+
 void init_errors(py::module_& m);
 void init_skeleton(py::module_& m);
 void init_io(py::module_& m);

@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "bindings.hpp"
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
 
 namespace posegeo::python {
 

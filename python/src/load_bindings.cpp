@@ -8,9 +8,10 @@
 
 #include "bindings.hpp"
 #include "posegeo/error.hpp"
-#include "posegeo/frame_selection.hpp"
-#include "posegeo/motion_loader.hpp"
-#include "posegeo/pose_set.hpp"
+#include "posegeo/dataset/frame_selection.hpp"
+#include "posegeo/dataset/motion_loader.hpp"
+#include "posegeo/dataset/pose_set.hpp"
+#include "posegeo/dataset/rows_tsv.hpp"
 
 namespace posegeo::python {
 namespace {
@@ -66,7 +67,12 @@ a distance matrix or a k-NN database (made by :func:`load`).)doc")
                                return copy_vector(t);
                              },
                              "Per row: seconds from the start of its file.")
-      .def("labels_tsv", &PoseSet::labels_tsv, "The rows as `matrix --labels` writes them.")
+      .def(
+          "labels_tsv",
+          [](const PoseSet& p, const std::optional<Path>& path) { return rows_tsv(p, path ? path->string() : ""); },
+          py::arg("path") = py::none(),
+          "The rows file as `matrix --labels` writes it (header `row file index time trial label`), with "
+          "`file` relative to the folder of `path` (default: the current folder).")
       .def("__len__", &PoseSet::size)
       .def("__repr__", [](const PoseSet& p) {
         return "<posegeo.PoseSet: " + std::to_string(p.size()) + " rows of " + std::to_string(p.files.size()) +
@@ -99,6 +105,28 @@ first file's own); `frames` is "0,10,20", "A:B" (negative from the end) or a
 list of ints; `fps` or `stride` down-sample; `source_fps` is the rate of AMC
 files (default 120; a BVH has its own). Raises FormatError on bad files or joints
 that do not match (listing them), ValueError on selections that cannot be met.)doc");
+
+  m.def(
+      "load_rows",
+      [](const Path& path, std::optional<Path> reference, std::optional<double> source_fps, int threads) {
+        LoadOptions o;
+        if (reference) o.reference = reference->string();
+        o.source_fps = source_fps;
+        const std::string p = path.string();
+        py::gil_scoped_release release;
+        const std::vector<RowLabel> rows = read_rows_tsv(p);
+        MotionLoader loader(o);
+        return std::make_shared<PoseSet>(load_pose_set(loader, rows, threads));
+      },
+      py::arg("path"), py::arg("reference") = py::none(), py::arg("source_fps") = py::none(),
+      py::arg("threads") = 0,
+      R"doc(load_rows(path, reference=None, source_fps=None, threads=0) -> PoseSet
+
+The rows of a rows file (`posegeo matrix --labels L.tsv`, `posegeo knn`'s
+PREFIX.rows.tsv) as a PoseSet, in the file's order: each row's frame of its
+file, read onto one reference model as :func:`load` does, with the file's
+labels. Relative `file` entries are read from the TSV's own folder. Raises
+FormatError naming the file and line on a malformed rows file.)doc");
 
   m.def(
       "load_model",

@@ -37,7 +37,7 @@ py::dict report(const GeodesicSummary& g, int segments) {
   d["iterations"] = g.iterations;
   d["successful_steps"] = g.successful_steps;
   d["converged"] = g.converged;
-  d["status"] = g.status;
+  d["status"] = std::string(geodesic_status_name(g.status));
   d["message"] = g.message;
   d["seconds"] = g.seconds;
   d["regularization_weight"] = g.regularization_weight;
@@ -46,32 +46,33 @@ py::dict report(const GeodesicSummary& g, int segments) {
   return d;
 }
 
-double distance_of(const Skeleton& s, const CArray& a, const CArray& b, const std::string& metric, int segments,
-                   bool limits) {
-  Metric m = parse_metric(metric);
-  check_segments(segments);
+py::object distance_of(const Skeleton& s, const CArray& a, const CArray& b, const std::string& metric, int segments,
+                       bool limits, double regularization, double max_seconds, bool with_report) {
+  const MeasureSpec spec = measure_spec_of(parse_metric(metric), segments, limits, regularization, max_seconds);
   auto x = as_pose(a, s, "a");
   auto y = as_pose(b, s, "b");
-  MeasureOptions o;
-  o.segments = segments;
-  o.limits = limits;
-  py::gil_scoped_release release;
-  return distance(s, m, x, y, o);
+  DistanceReport r;
+  {
+    py::gil_scoped_release release;
+    r = distance_report(s, x, y, spec);
+  }
+  if (!with_report) return py::float_(r.value);
+  py::dict d;
+  if (r.geodesic) d = report(*r.geodesic, segments);
+  return py::make_tuple(r.value, d);
 }
 
 py::dict distances_of(const Skeleton& s, const CArray& a, const CArray& b, const std::string& metrics,
-                      int segments, bool limits) {
+                      int segments, bool limits, double regularization, double max_seconds) {
   std::vector<Metric> list = parse_metric_list(metrics);
-  check_segments(segments);
+  std::vector<MeasureSpec> specs;
+  for (Metric m : list) specs.push_back(measure_spec_of(m, segments, limits, regularization, max_seconds));
   auto x = as_pose(a, s, "a");
   auto y = as_pose(b, s, "b");
-  MeasureOptions o;
-  o.segments = segments;
-  o.limits = limits;
   std::vector<double> values(list.size());
   {
     py::gil_scoped_release release;
-    for (std::size_t i = 0; i < list.size(); ++i) values[i] = distance(s, list[i], x, y, o);
+    for (std::size_t i = 0; i < list.size(); ++i) values[i] = distance_report(s, x, y, specs[i]).value;
   }
   py::dict d;
   for (std::size_t i = 0; i < list.size(); ++i) d[py::str(std::string(metric_name(list[i])))] = values[i];
@@ -114,13 +115,10 @@ struct MatrixCall {
   std::exception_ptr error;
   std::mutex mutex;
 
-  MatrixCall(const std::string& metric, int segments, bool limits, int threads, std::optional<py::function> progress)
+  MatrixCall(const MeasureSpec& spec, int threads, std::optional<py::function> progress)
       : callback(std::move(progress)) {
-    options.metric = parse_metric(metric);
-    check_segments(segments);
+    static_cast<MeasureSpec&>(options) = spec;
     if (threads < 0) value_error("threads must be 0 (all cores) or positive (got " + std::to_string(threads) + ")");
-    options.segments = segments;
-    options.limits = limits;
     options.threads = threads;
     // Copies of this std::function (inside the library) hold only `this`.
     options.progress = [this](std::size_t done, std::size_t total) {
@@ -154,15 +152,19 @@ struct MatrixCall {
 };
 
 py::array pairwise_of(const Skeleton& s, const CArray& thetas, const std::string& metric, int segments,
-                      bool limits, int threads, std::optional<py::function> progress) {
-  MatrixCall call(metric, segments, limits, threads, std::move(progress));
+                      bool limits, double regularization, double max_seconds, int threads,
+                      std::optional<py::function> progress) {
+  MatrixCall call(measure_spec_of(parse_metric(metric), segments, limits, regularization, max_seconds), threads,
+                  std::move(progress));
   auto T = as_poses(thetas, s, "thetas");
   return symmetric_to_numpy(call.run([&] { return pairwise_distances(s, T, call.options); }));
 }
 
 py::array cross_of(const Skeleton& s, const CArray& a, const CArray& b, const std::string& metric, int segments,
-                   bool limits, int threads, std::optional<py::function> progress) {
-  MatrixCall call(metric, segments, limits, threads, std::move(progress));
+                   bool limits, double regularization, double max_seconds, int threads,
+                   std::optional<py::function> progress) {
+  MatrixCall call(measure_spec_of(parse_metric(metric), segments, limits, regularization, max_seconds), threads,
+                  std::move(progress));
   auto A = as_poses(a, s, "a");
   auto B = as_poses(b, s, "b");
   return owned_array(call.run([&] { return cross_distances(s, A, B, call.options); }));
@@ -170,12 +172,26 @@ py::array cross_of(const Skeleton& s, const CArray& a, const CArray& b, const st
 
 }  // namespace
 
+MeasureSpec measure_spec_of(Metric metric, int segments, bool limits, double regularization, double max_seconds) {
+  MeasureSpec spec;
+  spec.metric = metric;
+  spec.segments = segments;
+  spec.limits = limits;
+  spec.geodesic.regularization = regularization;
+  spec.geodesic.max_seconds = max_seconds;
+  check_segments(segments);
+  check_measure_spec(spec);
+  return spec;
+}
+
 void init_measures(py::module_& m) {
   m.attr("metrics") = metric_names();
 
   m.def("distance", &distance_of, py::arg("skeleton"), py::arg("a"), py::arg("b"),
         py::arg("metric") = "geodesic-approx", py::arg("segments") = 10, py::arg("limits") = false,
-        R"doc(distance(skeleton, a, b, metric='geodesic-approx', segments=10, limits=False) -> float
+        py::arg("regularization") = GeodesicOptions{}.regularization, py::arg("max_seconds") = 0.0,
+        py::arg("report") = false,
+        R"doc(distance(skeleton, a, b, metric='geodesic-approx', segments=10, limits=False, regularization=1e-07, max_seconds=0.0, report=False) -> float | (float, dict)
 
 The distance between poses `a` and `b` (each (dofs,), radians) by one measure
 of :data:`metrics`:
@@ -187,11 +203,16 @@ of :data:`metrics`:
 - ``geodesic``: length of the discrete geodesic of `segments` pieces (`limits`: inside the
   ASF joint limits)
 
-All but ``angle`` are in the ASF length unit, on the pose-only F.)doc");
+All but ``angle`` are in the ASF length unit, on the pose-only F. The pair is
+taken in the direction a matrix takes it, so the value is its entry bit for bit.
+`regularization` and `max_seconds` are the exact geodesic's (see :func:`geodesic`).
+`report=True` returns (distance, report): for ``geodesic`` the solve's dict as
+:func:`geodesic` gives it (length, ratio, status, ...), else an empty dict.)doc");
 
   m.def("distances", &distances_of, py::arg("skeleton"), py::arg("a"), py::arg("b"), py::arg("metrics") = "all",
         py::arg("segments") = 10, py::arg("limits") = false,
-        R"doc(distances(skeleton, a, b, metrics='all', segments=10, limits=False) -> dict
+        py::arg("regularization") = GeodesicOptions{}.regularization, py::arg("max_seconds") = 0.0,
+        R"doc(distances(skeleton, a, b, metrics='all', segments=10, limits=False, regularization=1e-07, max_seconds=0.0) -> dict
 
 Several measures at once: `metrics` is 'all' or a comma list of names; returns
 {name: distance}, like the ``distances`` object of ``posegeo distance --json``.)doc");
@@ -253,9 +274,10 @@ ratio stay those of F alone, and the report's 'regularization_weight' is ε·s.
       "curve_energy(skeleton, curve) -> float\n\nΣ‖F(θₙ₋₁) − F(θₙ)‖² along a discrete curve (rows are poses).");
 
   m.def("pairwise", &pairwise_of, py::arg("skeleton"), py::arg("thetas"), py::arg("metric") = "geodesic-approx",
-        py::arg("segments") = 10, py::arg("limits") = false, py::arg("threads") = 0,
-        py::arg("progress") = py::none(),
-        R"doc(pairwise(skeleton, thetas, metric='geodesic-approx', segments=10, limits=False, threads=0, progress=None) -> ndarray
+        py::arg("segments") = 10, py::arg("limits") = false,
+        py::arg("regularization") = GeodesicOptions{}.regularization, py::arg("max_seconds") = 0.0,
+        py::arg("threads") = 0, py::arg("progress") = py::none(),
+        R"doc(pairwise(skeleton, thetas, metric='geodesic-approx', segments=10, limits=False, regularization=1e-07, max_seconds=0.0, threads=0, progress=None) -> ndarray
 
 The symmetric n × n matrix (zero diagonal, C order) of `metric` between the rows
 of `thetas` (n × dofs): the same numbers as ``posegeo matrix``, bit for bit, for
@@ -264,9 +286,10 @@ any thread count. `threads` = 0 uses all cores; the GIL is released.
 Ctrl-C, stops the computation at the next tile (at most every 0.1 s), not at its end.)doc");
 
   m.def("cross", &cross_of, py::arg("skeleton"), py::arg("a"), py::arg("b"), py::arg("metric") = "geodesic-approx",
-        py::arg("segments") = 10, py::arg("limits") = false, py::arg("threads") = 0,
-        py::arg("progress") = py::none(),
-        R"doc(cross(skeleton, a, b, metric='geodesic-approx', segments=10, limits=False, threads=0, progress=None) -> ndarray
+        py::arg("segments") = 10, py::arg("limits") = false,
+        py::arg("regularization") = GeodesicOptions{}.regularization, py::arg("max_seconds") = 0.0,
+        py::arg("threads") = 0, py::arg("progress") = py::none(),
+        R"doc(cross(skeleton, a, b, metric='geodesic-approx', segments=10, limits=False, regularization=1e-07, max_seconds=0.0, threads=0, progress=None) -> ndarray
 
 The na × nb matrix of `metric` between the rows of `a` (na × dofs) and of `b`
 (nb × dofs). Options as for :func:`pairwise`.)doc");

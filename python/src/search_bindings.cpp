@@ -25,15 +25,14 @@ std::vector<std::int64_t> ints(const std::optional<IntArray>& a, const char* wha
 }
 
 py::tuple knn_of(const Skeleton& s, const CArray& database, const std::optional<CArray>& queries, int k,
-                 const std::string& metric, int segments, bool limits, const std::optional<IntArray>& groups,
+                 const std::string& metric, int segments, bool limits, double regularization, double max_seconds,
+                 const std::optional<IntArray>& groups,
                  const std::optional<IntArray>& frames, const std::optional<IntArray>& query_groups,
                  const std::optional<IntArray>& query_frames, long window, int threads,
                  std::optional<py::function> progress, bool stats) {
   KnnOptions o;
+  static_cast<MeasureSpec&>(o) = measure_spec_of(parse_metric(metric), segments, limits, regularization, max_seconds);
   o.k = k;
-  o.metric = parse_metric(metric);
-  o.segments = segments;
-  o.limits = limits;
   if (threads < 0) value_error("threads must be 0 (all cores) or positive (got " + std::to_string(threads) + ")");
   o.threads = threads;
   o.groups = ints(groups, "groups");
@@ -92,10 +91,11 @@ py::tuple knn_of(const Skeleton& s, const CArray& database, const std::optional<
 void init_search(py::module_& m) {
   m.def("knn", &knn_of, py::arg("skeleton"), py::arg("database"), py::arg("queries") = py::none(),
         py::arg("k") = 10, py::arg("metric") = "geodesic-approx", py::arg("segments") = 10,
-        py::arg("limits") = false, py::arg("groups") = py::none(), py::arg("frames") = py::none(),
+        py::arg("limits") = false, py::arg("regularization") = GeodesicOptions{}.regularization,
+        py::arg("max_seconds") = 0.0, py::arg("groups") = py::none(), py::arg("frames") = py::none(),
         py::arg("query_groups") = py::none(), py::arg("query_frames") = py::none(), py::arg("window") = -1,
         py::arg("threads") = 0, py::arg("progress") = py::none(), py::arg("stats") = false,
-        R"doc(knn(skeleton, database, queries=None, k=10, metric='geodesic-approx', segments=10, limits=False, groups=None, frames=None, query_groups=None, query_frames=None, window=-1, threads=0, progress=None, stats=False) -> (indices, distances[, stats])
+        R"doc(knn(skeleton, database, queries=None, k=10, metric='geodesic-approx', segments=10, limits=False, regularization=1e-07, max_seconds=0.0, groups=None, frames=None, query_groups=None, query_frames=None, window=-1, threads=0, progress=None, stats=False) -> (indices, distances[, stats])
 
 Exact k nearest neighbours among the rows of `database` (n × dofs) of every row
 of `queries`, or, without queries, of every database row (a k-NN graph; a row
@@ -107,6 +107,8 @@ evaluated where its Euclidean lower bound does not rule a row out.
 Exclusions (leave-one-out): database row j is never a neighbour of query q when
 groups[j] == query_groups[q] and, with window >= 0, |frames[j] - query_frames[q]|
 <= window. For a graph, query_groups/query_frames default to groups/frames.
+The measure's keyword arguments (metric, segments, limits, regularization,
+max_seconds) are those of :func:`pairwise`, with the same defaults.
 `stats=True` adds {'pairs_evaluated', 'pairs_total'}. The GIL is released.)doc");
 }
 

@@ -6,10 +6,10 @@
 #include <map>
 
 #include "bindings.hpp"
-#include "posegeo/frame_selection.hpp"
+#include "posegeo/dataset/frame_selection.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/io/amc.hpp"
-#include "../../src/view/view.hpp"  // the viewer layer is private (its scene data is JSON)
+#include "view/view.hpp"  // the viewer layer's scene data is JSON: private (src/, posegeo_internal)
 
 namespace posegeo::python {
 
@@ -23,7 +23,8 @@ std::string label_of(const py::object& labels, std::size_t i, const Motion& m) {
 
 std::string view_page(const std::string& scene, const std::filesystem::path& out, const Skeleton& s,
                       const py::list& motions, const py::object& labels, const py::object& a, const py::object& b,
-                      int segments, bool limits, const std::string& metric, int stride, const py::object& knn,
+                      int segments, bool limits, double regularization, double max_seconds,
+                      const std::string& metric, int stride, const py::object& knn,
                       const py::object& queries, bool pose_only, const std::string& title) {
   if (!view::page_available()) throw UsageError(view::page_missing_message());
   if (!labels.is_none() && py::len(labels) != motions.size())
@@ -54,8 +55,7 @@ std::string view_page(const std::string& scene, const std::filesystem::path& out
     if (a.is_none() || b.is_none()) throw UsageError("view('between'): give the two poses a=θ₁, b=θ₂");
     const CArray ca = py::cast<CArray>(a), cb = py::cast<CArray>(b);
     view::BetweenOptions o;
-    o.segments = segments;
-    o.limits = limits;
+    static_cast<MeasureSpec&>(o) = measure_spec_of(Metric::Geodesic, segments, limits, regularization, max_seconds);
     data = view::between_scene(s, as_pose(ca, s, "a"), as_pose(cb, s, "b"), "a", "b", o);
   } else if (scene == "embedding") {
     if (motions.empty()) throw UsageError("view('embedding'): give motions=[...]");
@@ -77,45 +77,20 @@ std::string view_page(const std::string& scene, const std::filesystem::path& out
       groups.push_back(std::move(g));
     }
     view::EmbeddingOptions o;
-    o.metric = parse_metric(metric);
-    o.segments = segments;
+    static_cast<MeasureSpec&>(o) = measure_spec_of(parse_metric(metric), segments, limits, regularization, max_seconds);
     py::gil_scoped_release release;
     data = view::embedding_scene(s, groups, o);
   } else if (scene == "neighbours") {
     if (knn.is_none()) throw UsageError("view('neighbours'): give knn=PREFIX (posegeo knn's output)");
     const std::string prefix = py::cast<std::filesystem::path>(knn).string();
-    const view::KnnFiles k = view::read_knn(prefix);
-    std::map<std::string, Motion> loaded;
-    auto pose = [&](const std::string& file, long index) -> Eigen::VectorXd {
-      auto it = loaded.find(file);
-      if (it == loaded.end()) it = loaded.emplace(file, read_amc(file, s)).first;
-      if (index >= it->second.frames())
-        throw InputError(prefix + ".rows.tsv", 0, "frame " + std::to_string(index) + " is past the end of " + file);
-      return it->second.theta.row(index).transpose();
-    };
+    const KnnFiles k = read_knn_files(prefix);
+    // The rows' files through the one loading path onto this skeleton, any format (AMC, BVH).
+    MotionLoader loader(std::make_shared<const Skeleton>(s));
     RowMatrixXd qs;
-    if (!queries.is_none()) {
-      qs = as_poses(py::cast<CArray>(queries), s, "queries");
-      if (qs.rows() != k.indices.rows()) throw UsageError("view: queries must have one row per row of the knn files");
-    } else if (k.indices.rows() > static_cast<long>(k.rows.size())) {
-      throw UsageError("view: more knn queries than database rows: give queries=θs");
-    }
-    std::vector<view::NeighbourQuery> list;
-    for (long q = 0; q < k.indices.rows(); ++q) {
-      view::NeighbourQuery nq;
-      if (qs.rows() > 0) {
-        nq.label = "query " + std::to_string(q);
-        nq.theta = qs.row(q).transpose();
-      } else {
-        nq.label = "row " + std::to_string(q);
-        nq.theta = pose(k.rows[q].file, k.rows[q].index);
-      }
-      for (long j = 0; j < k.indices.cols(); ++j) {
-        const auto& r = k.rows[static_cast<std::size_t>(k.indices(q, j))];
-        nq.neighbours.push_back({static_cast<long>(k.indices(q, j)), r.file, r.index, k.distances(q, j), pose(r.file, r.index)});
-      }
-      list.push_back(std::move(nq));
-    }
+    if (!queries.is_none()) qs = as_poses(py::cast<CArray>(queries), s, "queries");
+    std::vector<long> show(static_cast<std::size_t>(k.indices.rows()));
+    for (long q = 0; q < k.indices.rows(); ++q) show[static_cast<std::size_t>(q)] = q;
+    const std::vector<view::NeighbourQuery> list = view::neighbour_queries(k, loader, show, qs);
     data = view::neighbours_scene(s, list, metric, prefix);
   } else {
     throw UsageError("view: unknown scene '" + scene + "' (motion, between, embedding or neighbours)");
@@ -131,10 +106,11 @@ void init_view(py::module_& m) {
   m.def("view", &view_page, py::arg("scene"), py::arg("out"), py::arg("skeleton"),
         py::arg("motions") = py::list(), py::kw_only(), py::arg("labels") = py::none(), py::arg("a") = py::none(),
         py::arg("b") = py::none(), py::arg("segments") = 10, py::arg("limits") = false,
+        py::arg("regularization") = GeodesicOptions{}.regularization, py::arg("max_seconds") = 0.0,
         py::arg("metric") = "geodesic-approx", py::arg("stride") = 0, py::arg("knn") = py::none(),
         py::arg("queries") = py::none(), py::arg("pose_only") = false, py::arg("title") = "",
         R"doc(view(scene, out, skeleton, motions=[], *, labels=None, a=None, b=None, segments=10, limits=False,
-     metric="geodesic-approx", stride=0, knn=None, queries=None, pose_only=False, title="") -> str
+     regularization=1e-07, max_seconds=0.0, metric="geodesic-approx", stride=0, knn=None, queries=None, pose_only=False, title="") -> str
 
 Writes the browser viewer's self-contained page (as `posegeo view` does) to `out`, returns its path.
 scene:
@@ -145,7 +121,7 @@ scene:
   "embedding"   the 2-D classical MDS of every `stride`-th frame (default 10: 12 Hz of CMU's 120) of
                 the motions under `metric`, coloured by motion.
   "neighbours"  posegeo knn's files knn=PREFIX (PREFIX.indices.npy, .distances.npy, .rows.tsv); the
-                rows' AMC files are read onto `skeleton`; queries are the database rows unless
+                rows' files (AMC, BVH; relative to the rows file's folder) are read onto `skeleton`; queries are the database rows unless
                 `queries` (q × dofs) gives the query poses.
 labels: one per motion (default: the motion's file name). Raises ValueError when the page was not
 built (no npm at build time) or on bad arguments, FormatError on bad knn files.)doc");

@@ -43,3 +43,30 @@ def test_load_selects_frames_like_the_cli(data_dir):
         posegeo.load(files[:1], fps=500)  # above the source rate
     with pytest.raises(posegeo.FormatError):
         posegeo.load([os.path.join(BVH, "mocapbank_walk.bvh"), os.path.join(BVH, "mixamo_freebvh.bvh")])
+
+
+def test_load_rows_reads_back_what_labels_tsv_wrote(data_dir, tmp_path):
+    """PoseSet.labels_tsv(path) -> a rows file in another folder -> load_rows: the same rows and θ."""
+    cmu_dir = str(data_dir)
+    files = [f"{cmu_dir}/subjects/16/16_35.amc.gz", f"{cmu_dir}/subjects/16/16_15.amc.gz"]
+    rows = posegeo.load(files, fps=12)
+    tsv = tmp_path / "deep" / "rows.tsv"
+    tsv.parent.mkdir()
+    tsv.write_text(rows.labels_tsv(tsv))
+    lines = tsv.read_text().splitlines()
+    assert lines[0] == "row\tfile\tindex\ttime\ttrial\tlabel"
+    # `file` is relative to the TSV's folder and names the same file.
+    first = lines[1].split("\t")[1]
+    assert not os.path.isabs(first) and os.path.samefile(tsv.parent / first, files[0])
+    back = posegeo.load_rows(tsv)
+    assert len(back) == len(rows)
+    assert np.array_equal(back.theta, rows.theta)
+    assert np.array_equal(back.frame, rows.frame) and np.array_equal(back.motion, rows.motion)
+    assert back.trials == rows.trials
+
+
+def test_load_rows_names_the_bad_line(tmp_path):
+    bad = tmp_path / "rows.tsv"
+    bad.write_text("row\tfile\tindex\ttime\ttrial\tlabel\n0\tx.amc\t0\n")
+    with pytest.raises(posegeo.FormatError, match=r"rows.tsv:2: expected 6 tab-separated columns"):
+        posegeo.load_rows(bad)

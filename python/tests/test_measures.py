@@ -334,3 +334,35 @@ def test_geodesic_file_matches_cli(cli, run16, tmp_path, ext):
     if ext == "amc":
         back = posegeo.load_amc(out, run16.skeleton)
         np.testing.assert_allclose(back.theta, curve, rtol=1e-14, atol=1e-15)
+
+
+def test_one_measure_specification_everywhere(two_bone, rng):
+    """distance, distances, pairwise, cross and knn take the same measure keywords (regularization,
+    max_seconds) and measure the same: the report of distance(report=True) is geodesic()'s."""
+    X = rng.uniform(-1.5, 1.5, (6, two_bone.dofs))
+    kw = dict(metric="geodesic", segments=6, regularization=1e-4, max_seconds=30.0)
+    D = posegeo.pairwise(two_bone, X, **kw)
+    C = posegeo.cross(two_bone, X[:2], X, **kw)
+    for i in range(2):
+        for j in range(6):
+            d, rep = posegeo.distance(two_bone, X[i], X[j], report=True, **kw)
+            assert d == D[i, j] == C[i, j]  # bit for bit, either direction
+            if i != j:
+                assert rep["status"] == "converged" and rep["length"] == d
+    # The pair's report is the geodesic of the pair in the direction a matrix takes it.
+    lo, hi = sorted([tuple(X[0]), tuple(X[1])])
+    _, r = posegeo.geodesic(two_bone, np.array(lo), np.array(hi), segments=6, regularization=1e-4)
+    assert posegeo.distance(two_bone, X[1], X[0], report=True, **kw)[1]["length"] == r["length"]
+    # The regularisation reached the solver: another ε, other bits somewhere.
+    assert not np.array_equal(posegeo.pairwise(two_bone, X, metric="geodesic", segments=6), D)
+    assert posegeo.distances(two_bone, X[0], X[1], metrics="geodesic", **{k: v for k, v in kw.items() if k != "metric"})[
+        "geodesic"] == D[0, 1]
+    idx, dist = posegeo.knn(two_bone, X, k=2, **kw)
+    for q in range(6):
+        row = D[q].copy()
+        row[q] = np.inf
+        order = np.lexsort((np.arange(6), row))[:2]
+        assert idx[q].tolist() == order.tolist() and dist[q].tolist() == row[order].tolist()
+    with pytest.raises(ValueError, match="max_seconds|time"):
+        posegeo.pairwise(two_bone, X, metric="geodesic", max_seconds=-1.0)
+    assert posegeo.distance(two_bone, X[0], X[1], metric="angle", report=True)[1] == {}

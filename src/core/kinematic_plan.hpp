@@ -54,6 +54,15 @@ struct KinematicPlan {
   std::vector<Axis> step_axis;     // and its axis
 };
 
+}  // namespace posegeo::detail
+
+namespace posegeo {
+// The evaluation plan of a finalized skeleton (Skeleton's friend; throws
+// std::logic_error when the skeleton was not finalized).
+const detail::KinematicPlan& detail_plan(const Skeleton& s);
+}  // namespace posegeo
+
+namespace posegeo::detail {
 inline const KinematicPlan& plan(const Skeleton& s) { return detail_plan(s); }
 
 }  // namespace posegeo::detail

@@ -1,4 +1,5 @@
 #include "posegeo/io/output_files.hpp"
+#include "io/temporaries.hpp"
 
 #include <fcntl.h>
 #include <limits.h>

@@ -1,6 +1,6 @@
 #include "text_scan.hpp"
 
-#include "../core/utf8.hpp"
+#include "core/utf8.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -19,7 +19,7 @@
 // for, so F is the same bits for every variant and every N.
 #include <cstddef>
 
-#include "../core/kinematic_plan.hpp"
+#include "core/kinematic_plan.hpp"
 #include "fk_lanes.hpp"
 #include "posegeo/skeleton.hpp"
 

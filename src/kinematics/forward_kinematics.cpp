@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "../core/kinematic_plan.hpp"
+#include "core/kinematic_plan.hpp"
 #include "fk_pass.hpp"
 #include "scratch.hpp"
 #include "posegeo/kinematics.hpp"

@@ -44,6 +44,17 @@ void measure_curve(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& curve
 
 }  // namespace
 
+std::string_view geodesic_status_name(GeodesicStatus status) {
+  switch (status) {
+    case GeodesicStatus::Converged: return "converged";
+    case GeodesicStatus::MaxIterations: return "max_iterations";
+    case GeodesicStatus::TimeLimit: return "time_limit";
+    case GeodesicStatus::IdenticalPoses: return "identical_poses";
+    case GeodesicStatus::Failed: return "failed";
+  }
+  return "failed";
+}
+
 std::string_view geodesic_solver_name(GeodesicSolver solver) {
   switch (solver) {
     case GeodesicSolver::Ceres: return "ceres";
@@ -139,19 +150,19 @@ Geodesic solve(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a_in,
   g.curve = straight_line(a, b, N);
   GeodesicSummary& sum = g.summary;
   measure_curve(s, g.curve, &sum.line_length, &sum.line_energy);
-  auto finish = [&](bool converged, std::string status, std::string message) {
+  auto finish = [&](bool converged, GeodesicStatus status, std::string message) {
     sum.converged = converged;
-    sum.status = std::move(status);
+    sum.status = status;
     sum.message = std::move(message);
     sum.ratio = sum.line_length > 0 ? sum.length / sum.line_length : 1.0;
     return std::move(g);
   };
-  if (a == b) return finish(true, "identical_poses", "the end poses are identical: the curve is constant");
+  if (a == b) return finish(true, GeodesicStatus::IdenticalPoses, "the end poses are identical: the curve is constant");
   sum.length = sum.line_length;
   sum.energy = sum.line_energy;
-  if (N == 1) return finish(true, "converged", "one segment has no interior pose to move");
+  if (N == 1) return finish(true, GeodesicStatus::Converged, "one segment has no interior pose to move");
   if (sum.line_energy == 0)
-    return finish(true, "converged", "F is the same all along the straight line: nothing to minimise");
+    return finish(true, GeodesicStatus::Converged, "F is the same all along the straight line: nothing to minimise");
 
   // ε relative to the metric's scale along the pair, E(line) / Σₙ‖Δθ‖²(line).
   if (options.regularization > 0) {
@@ -224,7 +235,7 @@ Geodesic solve(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a_in,
   if (g.curve.allFinite()) measure_curve(s, g.curve, &length, &energy);
   if (!g.curve.allFinite() || !(energy <= sum.line_energy)) {
     g.curve = line;
-    return finish(false, "failed",
+    return finish(false, GeodesicStatus::Failed,
                   report.message + " (the solver's curve had more energy than the straight line, which is returned)");
   }
   sum.length = length;

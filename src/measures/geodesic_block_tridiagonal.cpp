@@ -124,7 +124,7 @@ class Solver {
           continue;
         }
         if (++invalid_in_a_row >= kMaxConsecutiveInvalidSteps) {
-          r.status = "failed";
+          r.status = GeodesicStatus::Failed;
           r.message = "Too many consecutive invalid steps.";
           return r;
         }

@@ -202,7 +202,7 @@ GeodesicReport solve_geodesic_ceres(const GeodesicProblem& p) {
   GeodesicReport r;
   std::string why;
   if (!so.IsValid(&why)) {
-    r.status = "failed";
+    r.status = GeodesicStatus::Failed;
     r.message = "ceres: " + why;
     return r;
   }
@@ -215,9 +215,10 @@ GeodesicReport solve_geodesic_ceres(const GeodesicProblem& p) {
   r.converged = summary.termination_type == ceres::CONVERGENCE;
   // Ceres ends both the iteration and the time limit with NO_CONVERGENCE.
   const bool out_of_time = o.max_seconds > 0 && summary.total_time_in_seconds >= o.max_seconds;
-  r.status = r.converged                                    ? "converged"
-             : summary.termination_type == ceres::NO_CONVERGENCE ? (out_of_time ? "time_limit" : "max_iterations")
-                                                                 : "failed";
+  r.status = r.converged ? GeodesicStatus::Converged
+             : summary.termination_type == ceres::NO_CONVERGENCE
+                 ? (out_of_time ? GeodesicStatus::TimeLimit : GeodesicStatus::MaxIterations)
+                 : GeodesicStatus::Failed;
   r.message = summary.message;
   return r;
 }

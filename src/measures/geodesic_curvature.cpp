@@ -1,6 +1,6 @@
 #include "geodesic_curvature.hpp"
 
-#include "../core/kinematic_plan.hpp"
+#include "core/kinematic_plan.hpp"
 
 namespace posegeo::detail {
 

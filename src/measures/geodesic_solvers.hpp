@@ -30,7 +30,7 @@ struct GeodesicReport {
   int iterations = 0;        // steps tried
   int successful_steps = 0;  // steps accepted
   bool converged = false;
-  std::string status;        // "converged", "max_iterations", "failed"
+  GeodesicStatus status = GeodesicStatus::Failed;
   std::string message;
 };
 
@@ -40,13 +40,13 @@ struct GeodesicReport {
 inline bool out_of_budget(const GeodesicOptions& o, std::chrono::steady_clock::time_point started,
                           GeodesicReport& r) {
   if (r.iterations >= o.max_iterations) {
-    r.status = "max_iterations";
+    r.status = GeodesicStatus::MaxIterations;
     r.message = "Maximum number of iterations reached.";
     return true;
   }
   if (o.max_seconds > 0 &&
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() >= o.max_seconds) {
-    r.status = "time_limit";
+    r.status = GeodesicStatus::TimeLimit;
     r.message = "Time limit reached.";
     return true;
   }
@@ -56,7 +56,7 @@ inline bool out_of_budget(const GeodesicOptions& o, std::chrono::steady_clock::t
 // A stop at a tolerance (or with nothing left to move): status "converged".
 inline GeodesicReport& converged(GeodesicReport& r, const char* why) {
   r.converged = true;
-  r.status = "converged";
+  r.status = GeodesicStatus::Converged;
   r.message = why;
   return r;
 }

@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "../kinematics/fk_pass.hpp"
+#include "kinematics/fk_pass.hpp"
 #include "pairwise_kernels.hpp"
 #include "posegeo/kinematics.hpp"
 #include "pairwise_scratch.hpp"

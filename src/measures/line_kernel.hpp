@@ -21,7 +21,7 @@
 #include <memory>
 #include <vector>
 
-#include "../core/kinematic_plan.hpp"
+#include "core/kinematic_plan.hpp"
 #include "posegeo/motion.hpp"
 #include "posegeo/skeleton.hpp"
 

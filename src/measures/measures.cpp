@@ -1,6 +1,7 @@
 // angle, position, spheres, geodesic-approx and the by-name dispatcher
 // (conventions.md, "Measures").
 #include "posegeo/measures.hpp"
+#include "posegeo/metric_table.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -121,19 +122,30 @@ GeodesicOptions geodesic_options(const MeasureOptions& options) {
 
 double distance(const Skeleton& s, Metric m, PoseRef_ a0, PoseRef_ b0, const MeasureOptions& options) {
   const bool forward = evaluated_from_first(a0, b0);
-  PoseRef_ a = forward ? a0 : b0;
-  PoseRef_ b = forward ? b0 : a0;
-  switch (m) {
-    case Metric::Angle:
-      detail::check_pose(s, a, "pose a");
-      detail::check_pose(s, b, "pose b");
-      return angle_distance(a, b);
-    case Metric::Position: return position_distance(s, a, b);
-    case Metric::Spheres: return spheres_distance(s, a, b);
-    case Metric::GeodesicApprox: return geodesic_approx_distance(s, a, b, options.segments);
-    case Metric::Geodesic: return geodesic(s, a, b, geodesic_options(options)).summary.length;
+  const MetricDefinition& def = metric_definition(m);
+  if (def.uses_segments) detail::check_segments(options.segments);
+  return def.pair(s, forward ? a0 : b0, forward ? b0 : a0, options);
+}
+
+DistanceReport distance_report(const Skeleton& s, PoseRef_ a0, PoseRef_ b0, const MeasureSpec& spec) {
+  DistanceReport r;
+  if (spec.metric != Metric::Geodesic) {
+    r.value = distance(s, spec.metric, a0, b0, spec);
+    return r;
   }
-  throw UsageError("unknown metric");
+  const bool forward = evaluated_from_first(a0, b0);
+  Geodesic g = geodesic(s, forward ? a0 : b0, forward ? b0 : a0, geodesic_options(spec));
+  r.value = g.summary.length;
+  r.geodesic = std::move(g.summary);
+  return r;
+}
+
+void check_measure_spec(const MeasureSpec& spec) {
+  if (metric_definition(spec.metric).uses_segments) detail::check_segments(spec.segments);
+  if (spec.metric == Metric::Geodesic) {
+    std::string why;
+    if (!geodesic_options(spec).IsValid(&why)) throw UsageError(why);
+  }
 }
 
 }  // namespace posegeo

@@ -1,6 +1,7 @@
 // Distance matrices (pairwise.hpp): argument checks, then one kernel per measure
 // (pairwise_kernels.hpp).
 #include "posegeo/pairwise.hpp"
+#include "posegeo/metric_table.hpp"
 
 #include <cmath>
 #include <string>
@@ -18,7 +19,7 @@ namespace {
 
 void check_options(const PairwiseOptions& o) {
   if (o.threads < 0) throw UsageError("threads must be ≥ 0 (0 = all cores), not " + std::to_string(o.threads));
-  if (o.metric == Metric::GeodesicApprox || o.metric == Metric::Geodesic) detail::check_segments(o.segments);
+  if (metric_definition(o.metric).uses_segments) detail::check_segments(o.segments);
 }
 
 void check_out(const Eigen::Ref<Eigen::MatrixXd>& out, Eigen::Index rows, Eigen::Index cols) {
@@ -55,8 +56,10 @@ void compute(const Skeleton& s, const detail::Rows& a, const detail::Rows* b, Ei
       detail::geodesic_distances(s, a, b, g, {o.geodesic_warm_start, o.geodesic_status_counts}, run);
       return;
     }
+    default:  // a registered measure: its pair function on every pair
+      detail::pair_function_distances(s, a, b, metric_definition(o.metric), o, run);
+      return;
   }
-  throw UsageError("unknown metric");
 }
 
 }  // namespace
@@ -110,7 +113,8 @@ PairDistances::PairDistances(const PairDistances& base, const Eigen::Ref<const R
 
 PairDistances::~PairDistances() = default;
 
-void PairDistances::evaluate(const std::int64_t* rows, std::size_t m, std::int64_t col, double* out) const {
+void PairDistances::evaluate(const std::int64_t* rows, std::size_t m, std::int64_t col, double* out,
+                             std::map<std::string, long>* status_counts) const {
   const Impl& p = *impl_;
   if (col < 0 || col >= p.b.rows()) throw UsageError("PairDistances: column " + std::to_string(col) + " out of range");
   for (std::size_t i = 0; i < m; ++i)
@@ -124,7 +128,13 @@ void PairDistances::evaluate(const std::int64_t* rows, std::size_t m, std::int64
   for (std::size_t i = 0; i < m; ++i) ga.row(static_cast<Eigen::Index>(i)) = p.a.row(rows[i]);
   Eigen::MatrixXd d(static_cast<Eigen::Index>(m), 1);
   const detail::Rows one(p.b.middleRows(col, 1));
-  compute(p.s, ga, &one, d, p.o);
+  if (status_counts && p.o.metric == Metric::Geodesic) {
+    PairwiseOptions o = p.o;
+    o.geodesic_status_counts = status_counts;
+    compute(p.s, ga, &one, d, o);
+  } else {
+    compute(p.s, ga, &one, d, p.o);
+  }
   for (std::size_t i = 0; i < m; ++i) out[i] = d(static_cast<Eigen::Index>(i), 0);
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "posegeo/error.hpp"
+#include "measures/pairwise_blocks.hpp"  // (private: the block seam)
 #include "posegeo/pairwise.hpp"
 
 namespace posegeo {

@@ -57,7 +57,7 @@ void geodesic_distances(const Skeleton& s, const Rows& a, const Rows* b, const G
           const Eigen::Map<const Eigen::VectorXd> pa(flip ? y : x, d), pb(flip ? x : y, d);
           const Geodesic g = geodesic(s, pa, pb, options);
           store(r, c, g.summary.length);
-          if (how.status_counts) statuses[task][0] = g.summary.status;
+          if (how.status_counts) statuses[task][0] = geodesic_status_name(g.summary.status);
           return 1;
         });
   } else {
@@ -108,7 +108,7 @@ void geodesic_distances(const Skeleton& s, const Rows& a, const Rows* b, const G
               }
               Geodesic g = start ? geodesic_from(s, x, y, *start, options) : geodesic(s, x, y, options);
               store(r, c, g.summary.length);
-              if (how.status_counts) statuses[task].push_back(g.summary.status);
+              if (how.status_counts) statuses[task].push_back(std::string(geodesic_status_name(g.summary.status)));
               mine = std::move(g.curve);
               ++pairs;
             }

@@ -14,6 +14,11 @@
 #include "posegeo/geodesic.hpp"
 #include "posegeo/skeleton.hpp"
 
+namespace posegeo {
+struct MetricDefinition;
+struct MeasureSpec;
+}  // namespace posegeo
+
 namespace posegeo::detail {
 
 // Poses or feature rows: row-major, any outer stride (no copy of the caller's matrix).
@@ -44,6 +49,11 @@ struct GeodesicMatrixRun {
 };
 void geodesic_distances(const Skeleton& s, const Rows& a, const Rows* b, const GeodesicOptions& options,
                         const GeodesicMatrixRun& how, const KernelRun& run);
+
+// A measure without a kernel of its own (a registered one): its pair function
+// on every pair, one task per column, each pair from its lexicographically smaller pose.
+void pair_function_distances(const Skeleton& s, const Rows& a, const Rows* b, const MetricDefinition& def,
+                             const MeasureSpec& spec, const KernelRun& run);
 
 // The pose a pair's line starts from: the lexicographically smaller θ, so a
 // pair's value does not depend on its order (exact symmetry, and cross equals

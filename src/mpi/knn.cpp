@@ -16,6 +16,7 @@
 #include "job_state.hpp"
 #include "mpi_job.hpp"
 #include "posegeo/threads.hpp"
+#include "search/knn_index_access.hpp"
 
 namespace posegeo::mpi {
 namespace {
@@ -83,7 +84,7 @@ KnnResult knn(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& database, 
           const std::size_t q0 = *t * slice, len = std::min(slice, nq - q0);
           KnnResult part;
           if (graph) {
-            part = index->graph(so, static_cast<Eigen::Index>(q0), static_cast<Eigen::Index>(len));
+            part = posegeo::detail::KnnIndexAccess::graph_rows(*index, so, static_cast<Eigen::Index>(q0), static_cast<Eigen::Index>(len));
           } else {
             KnnOptions qo = so;
             auto cut = [&](std::vector<std::int64_t>& v) {

@@ -25,6 +25,7 @@
 #include "posegeo/error.hpp"
 #include "posegeo/io/npy.hpp"
 #include "posegeo/io/output_files.hpp"
+#include "io/temporaries.hpp"
 
 namespace posegeo::mpi {
 namespace {

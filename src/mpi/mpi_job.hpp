@@ -18,6 +18,7 @@
 #include <string>
 
 #include "posegeo/knn.hpp"
+#include "measures/pairwise_blocks.hpp"  // (private: the block seam)
 #include "posegeo/pairwise.hpp"
 
 namespace posegeo::mpi {

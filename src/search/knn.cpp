@@ -27,8 +27,11 @@
 // counter, each computed by one thread alone, so the result is the same bits for
 // any thread count.
 #include "posegeo/knn.hpp"
+#include "posegeo/metric_table.hpp"
 
 #include <omp.h>
+
+#include <map>
 
 #include <algorithm>
 #include <atomic>
@@ -46,7 +49,7 @@
 #include <vector>
 
 #include "posegeo/error.hpp"
-#include "../measures/measure_checks.hpp"
+#include "measures/measure_checks.hpp"
 #include "posegeo/kinematics.hpp"
 #include "posegeo/pairwise.hpp"
 #include "posegeo/threads.hpp"
@@ -67,16 +70,14 @@ double threshold_sq(double r) {
 
 // φ(θ) of knn.hpp, all columns.
 RowMatrixXd bound_features(const Skeleton& s, Metric m, const Eigen::Ref<const RowMatrixXd>& thetas) {
-  switch (m) {
-    case Metric::Angle: return thetas;
-    case Metric::Position:
-    case Metric::GeodesicApprox:
-    case Metric::Geodesic: {
+  switch (metric_definition(m).bound) {  // the measure's row of the table (metric_table.hpp)
+    case BoundFeatures::Theta: return thetas;
+    case BoundFeatures::Positions: {
       RowMatrixXd F(thetas.rows(), 3 * s.joints());
       forward_kinematics_batch(s, thetas, F);
       return F;
     }
-    case Metric::Spheres: {
+    case BoundFeatures::BoneVectors: {
       const int nb = s.num_bones();
       RowMatrixXd U = RowMatrixXd::Zero(thetas.rows(), 3 * nb);
       Eigen::Matrix3Xd u(3, nb);
@@ -152,6 +153,7 @@ struct Work {
   RowMatrixXd chunk, qblock;
   Eigen::MatrixXd out;
   Eigen::MatrixXf G;  // n × block, Xp·Qpᵀ in float (dense stage)
+  std::map<std::string, long> statuses;  // Metric::Geodesic: this thread's solves
 };
 
 struct Search {
@@ -172,7 +174,7 @@ struct Search {
   std::size_t evaluate(Work& w, std::size_t q, const Index* rows, std::size_t m, Best& best) const {
     w.rows64.assign(rows, rows + m);
     w.vals.resize(m);
-    pairs.evaluate(w.rows64.data(), m, static_cast<std::int64_t>(q), w.vals.data());
+    pairs.evaluate(w.rows64.data(), m, static_cast<std::int64_t>(q), w.vals.data(), &w.statuses);
     for (std::size_t i = 0; i < m; ++i) best.add(w.vals[i], rows[i]);
     return m;
   }
@@ -302,13 +304,7 @@ void check_length(const std::vector<std::int64_t>& v, Eigen::Index n, const char
 }
 
 // Metrics with the same bound features share an index.
-int feature_kind(Metric m) {
-  switch (m) {
-    case Metric::Angle: return 0;
-    case Metric::Spheres: return 2;
-    default: return 1;
-  }
-}
+int feature_kind(Metric m) { return static_cast<int>(metric_definition(m).bound); }
 
 }  // namespace
 
@@ -372,9 +368,7 @@ struct KnnIndex::Impl {
       if (o.window >= 0) check_length(o.query_frames, queries.rows(), "query_frames");
     }
     PairwiseOptions po;
-    po.metric = o.metric;
-    po.segments = o.segments;
-    po.limits = o.limits;
+    static_cast<MeasureSpec&>(po) = o;  // the whole measure, as `matrix` takes it
     po.threads = 1;
     // Segments and the like: checked by the matrix code on an empty problem.
     cross_distances(s, db.topRows(0), db.topRows(0), po);
@@ -407,8 +401,7 @@ struct KnnIndex::Impl {
     std::shared_ptr<const PairDistances> base;
     {
       std::lock_guard<std::mutex> lock(pairs_mutex);
-      if (!pairs_base || pairs_options.metric != po.metric || pairs_options.segments != po.segments ||
-          pairs_options.limits != po.limits) {
+      if (!pairs_base || static_cast<const MeasureSpec&>(pairs_options) != static_cast<const MeasureSpec&>(po)) {
         pairs_base = std::make_shared<const PairDistances>(s, db, db, po);
         pairs_options = po;
       }
@@ -461,6 +454,8 @@ struct KnnIndex::Impl {
           }
         }
         evaluated.fetch_add(mine, std::memory_order_relaxed);
+#pragma omp critical(posegeo_knn_statuses)
+        for (const auto& [status, count] : w.statuses) r.geodesic_status_counts[status] += count;  // sums: any order
       } catch (...) {
 #pragma omp critical(posegeo_knn_error)
         if (!error) error = std::current_exception();

@@ -84,10 +84,7 @@ Json motion_scene(const std::vector<Actor>& actors, const std::string& title) {
 Json between_scene(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
                    const Eigen::Ref<const Eigen::VectorXd>& b, const std::string& label_a,
                    const std::string& label_b, const BetweenOptions& options) {
-  GeodesicOptions o;
-  o.segments = options.segments;
-  o.limits = options.limits;
-  const Geodesic g = geodesic(s, a, b, o);
+  const Geodesic g = geodesic(s, a, b, geodesic_options(options));
   const RowMatrixXd line = straight_line(a, b, options.segments);
   Json lengths = {{"line", g.summary.line_length}, {"geodesic", g.summary.length}, {"ratio", g.summary.ratio}};
   if (options.bound) lengths["bound"] = (forward_kinematics(s, a) - forward_kinematics(s, b)).norm();
@@ -154,8 +151,7 @@ Json embedding_scene(const Skeleton& s, const std::vector<EmbeddingGroup>& group
   const RowMatrixXd all = stack(groups, s.dofs);
   if (all.rows() < 2) throw UsageError("view embedding: needs at least 2 frames");
   PairwiseOptions po;
-  po.metric = options.metric;
-  po.segments = options.segments;
+  static_cast<MeasureSpec&>(po) = options;
   po.threads = options.threads;
   const Eigen::MatrixXd D = pairwise_distances(s, all, po);
   const MdsResult mds = classical_mds(D, 2);

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "posegeo/dataset/knn_files.hpp"
+#include "posegeo/dataset/motion_loader.hpp"
 #include "posegeo/measures.hpp"
 #include "posegeo/motion.hpp"
 #include "posegeo/skeleton.hpp"
@@ -46,9 +48,9 @@ struct Actor {
 Json motion_scene(const std::vector<Actor>& actors, const std::string& title = {});
 
 // The straight line in angles and the exact geodesic between two poses (pose-only).
-struct BetweenOptions {
-  int segments = 10;
-  bool limits = false;
+// The geodesic's measure specification (segments, limits, regularisation, time limit).
+struct BetweenOptions : MeasureSpec {
+  BetweenOptions() { metric = Metric::Geodesic; }
   bool bound = true;  // also report ‖F(θ₁) − F(θ₂)‖
 };
 Json between_scene(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a,
@@ -62,9 +64,7 @@ struct EmbeddingGroup {
   RowMatrixXd thetas;
   std::vector<long> frames;
 };
-struct EmbeddingOptions {
-  Metric metric = Metric::GeodesicApprox;
-  int segments = 10;
+struct EmbeddingOptions : MeasureSpec {
   int threads = 0;
 };
 Json embedding_scene(const Skeleton& s, const std::vector<EmbeddingGroup>& groups,
@@ -73,20 +73,6 @@ Json embedding_scene(const Skeleton& s, const std::vector<EmbeddingGroup>& group
 Json embedding_scene(const Skeleton& s, const std::vector<EmbeddingGroup>& groups,
                      const Eigen::Ref<const Eigen::MatrixXd>& xy, const std::string& metric_label,
                      const std::string& title = {});
-
-// `posegeo knn` output (cli.md, knn): PREFIX.indices.npy (int64, q × k), PREFIX.distances.npy
-// (float64, q × k), PREFIX.rows.tsv (row, file, index). Throws InputError naming the file.
-struct KnnRow {
-  std::string file;
-  long index = 0;
-};
-struct KnnFiles {
-  Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> indices;
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> distances;
-  std::vector<KnnRow> rows;
-};
-KnnFiles read_knn(const std::string& prefix);
-
 
 // One query and its neighbours: pose-only θ of each (the neighbours' in the order of the file).
 struct NeighbourQuery {
@@ -103,6 +89,16 @@ struct NeighbourQuery {
 };
 Json neighbours_scene(const Skeleton& s, const std::vector<NeighbourQuery>& queries,
                       const std::string& metric_label = {}, const std::string& source = {});
+
+// The queries `show` (row numbers of k.indices) of knn's files with their
+// neighbours, every pose read through `loader` as the rows file names it (any
+// format: AMC, BVH). `query_thetas`/`query_labels`: the query poses when knn
+// was given --query (one row per row of k.indices); empty: the queries are the
+// database rows themselves (a k-NN graph). The CLI and Python both build the
+// neighbours scene with this.
+std::vector<NeighbourQuery> neighbour_queries(const KnnFiles& k, MotionLoader& loader, const std::vector<long>& show,
+                                              const RowMatrixXd& query_thetas = {},
+                                              const std::vector<std::string>& query_labels = {});
 
 // Several scenes in one page (reproduce's results/viewer.html): a menu switches between them.
 Json scene_list(const std::vector<std::pair<std::string, Json>>& named_scenes, const std::string& title);

@@ -181,7 +181,10 @@ TEST_F(CliTest, MatrixIsTheLibrarysMeasureAndNumpyReadsIt) {
   EXPECT_EQ(D(4, 4), 0.0);
   std::string tsv = posegeo::test::slurp(labels);
   EXPECT_EQ(tsv.rfind("row\tfile\tindex\ttime\ttrial\tlabel\n0\t", 0), 0u);
-  EXPECT_NE(tsv.find("\n11\t" + walk02 + "\t10\t" + std::to_string(10.0 / 120).substr(0, 6)), std::string::npos);
+  // `file` is relative to the TSV's own folder (docs/cli.md).
+  namespace fs = std::filesystem;
+  const std::string rel02 = fs::weakly_canonical(walk02).lexically_relative(fs::weakly_canonical(labels.parent_path())).string();
+  EXPECT_NE(tsv.find("\n11\t" + rel02 + "\t10\t" + std::to_string(10.0 / 120).substr(0, 6)), std::string::npos) << tsv.substr(0, 300);
   auto py = posegeo::test::run(std::string(POSEGEO_PYTHON3) + " -c " +
                                quote("import numpy as np,sys; D=np.load(sys.argv[1]); "
                                      "assert D.dtype==np.float64 and D.shape==(20,20); "

@@ -84,7 +84,10 @@ TEST_F(KnnCli, GraphEqualsMatrixBitForBit) {
     }
     const std::string tsv = posegeo::test::slurp(prefix + ".rows.tsv");
     EXPECT_EQ(tsv.substr(0, tsv.find('\n')), "row\tfile\tindex\ttime\ttrial\tlabel");
-    EXPECT_NE(tsv.find("\n41\t" + run + "\t4\t0.03333333333333333\t16_35\trun\n"), std::string::npos);
+    // `file` is relative to the TSV's own folder (docs/cli.md).
+    namespace fs = std::filesystem;
+    const std::string rel = fs::weakly_canonical(run).lexically_relative(fs::weakly_canonical(fs::path(prefix).parent_path())).string();
+    EXPECT_NE(tsv.find("\n41\t" + rel + "\t4\t0.03333333333333333\t16_35\trun\n"), std::string::npos) << tsv.substr(0, 300);
   }
 }
 

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
 
 namespace posegeo::test {
 

@@ -1,7 +1,7 @@
 // The draws of §3.3 look up each frame's nearest trial in a table (one pass over
 // the pool's matrix) instead of classifying each draw anew. Checked against
 // nearest_neighbours on each draw's own submatrix, with ties planted.
-#include "../../experiments/classification_draws.hpp"
+#include "experiments/classification_draws.hpp"
 
 #include <gtest/gtest.h>
 

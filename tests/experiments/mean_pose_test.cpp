@@ -1,11 +1,11 @@
 // Pieces of the mean-pose experiment: the closed-form gradient of geodesic-approx
 // against central differences, the value against the measure itself, the
 // intrinsic mean against its defining property, bone-length errors in closed form.
-#include "../../experiments/mean_pose.hpp"
+#include "experiments/mean_pose.hpp"
 
 #include <gtest/gtest.h>
 
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/kinematics.hpp"

@@ -12,7 +12,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
 #include "posegeo/error.hpp"
 
 namespace posegeo {

@@ -1,7 +1,7 @@
 // Seeded trial selection: portable (checked against numpy's MT19937 raw words and an
 // independent Python implementation of the same sampling rule), deterministic for a
 // seed, different for another seed.
-#include "../../experiments/trial_selection.hpp"
+#include "experiments/trial_selection.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include <sstream>
 #include <string>
 
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
 
 namespace posegeo::experiments {
 namespace {

@@ -9,7 +9,7 @@
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/text_file.hpp"
 #include "reference_fk.hpp"
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
 
 namespace posegeo {
 namespace {

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"

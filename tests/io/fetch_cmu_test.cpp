@@ -9,7 +9,7 @@
 #include <map>
 #include <sstream>
 
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
 #include "posegeo/io/text_file.hpp"
 
 namespace posegeo {

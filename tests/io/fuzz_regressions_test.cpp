@@ -14,7 +14,7 @@
 #include <typeinfo>
 #include <vector>
 
-#include "../../fuzz/harness.hpp"
+#include "fuzz/harness.hpp"
 
 namespace fs = std::filesystem;
 

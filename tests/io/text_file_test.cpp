@@ -13,7 +13,7 @@
 
 #include "posegeo/error.hpp"
 #include "posegeo/io/text_file.hpp"
-#include "../../src/io/text_scan.hpp"
+#include "io/text_scan.hpp"
 
 namespace posegeo {
 namespace {

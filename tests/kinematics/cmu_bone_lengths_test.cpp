@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "kinematics_test_util.hpp"
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
 
 namespace posegeo::test {
 namespace {

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "../../src/kinematics/sincos.hpp"
+#include "kinematics/sincos.hpp"
 
 namespace posegeo::detail {
 namespace {

@@ -44,7 +44,7 @@ TEST(GeodesicGradientDescent, EnergyFallsWithEveryIterationOnACmuPair) {
   for (int k : {1, 2, 3, 5, 8, 13, 20, 50, 100}) {
     SCOPED_TRACE(k);
     const Geodesic g = geodesic(t.skeleton, a, b, descent(k));
-    EXPECT_EQ(g.summary.status, "max_iterations") << g.summary.message;
+    EXPECT_EQ(geodesic_status_name(g.summary.status), "max_iterations") << g.summary.message;
     EXPECT_FALSE(g.summary.converged);
     EXPECT_EQ(g.summary.iterations, k);
     EXPECT_EQ(g.summary.successful_steps, k);
@@ -124,7 +124,7 @@ TEST(GeodesicGradientDescent, TimeLimitAndTrivialCases) {
   GeodesicOptions o = descent(500);
   o.max_seconds = 1e-9;
   const Geodesic g = geodesic(t.skeleton, frame(t, 10), frame(t, 300), o);
-  EXPECT_EQ(g.summary.status, "time_limit");
+  EXPECT_EQ(geodesic_status_name(g.summary.status), "time_limit");
   // A zero-length leaf's dofs (zero columns of J) have no gradient: untouched.
   const Skeleton s = make_skeleton({make_bone("arm", -1, Eigen::Vector3d::UnitY(), 1.5, {Axis::X, Axis::Z}),
                                     make_bone("nub", 0, Eigen::Vector3d::UnitX(), 0.0, {Axis::X, Axis::Y})});

@@ -9,8 +9,8 @@
 #include <random>
 #include <sstream>
 
-#include "../../src/measures/geodesic_curvature.hpp"
-#include "../../src/measures/geodesic_structure.hpp"
+#include "measures/geodesic_curvature.hpp"
+#include "measures/geodesic_structure.hpp"
 #include "measures_test_skeletons.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/geodesic.hpp"
@@ -153,7 +153,7 @@ TEST(GeodesicTrivial, IdenticalPoses) {
   const Eigen::VectorXd a = frame(t, 17);
   for (const auto& o : all_solvers()) {
     const Geodesic g = geodesic(t.skeleton, a, a, o);
-    EXPECT_EQ(g.summary.status, "identical_poses");
+    EXPECT_EQ(geodesic_status_name(g.summary.status), "identical_poses");
     EXPECT_TRUE(g.summary.converged);
     EXPECT_EQ(g.summary.length, 0.0);
     EXPECT_EQ(g.summary.energy, 0.0);
@@ -374,7 +374,7 @@ TEST(GeodesicRealData, ATimeLimitStopsEitherSolver) {
     o.max_seconds = 1e-9;
     const Geodesic g = geodesic(t.skeleton, frame(t, 10), frame(t, 300), o);
     SCOPED_TRACE(g.summary.message);
-    EXPECT_EQ(g.summary.status, "time_limit");
+    EXPECT_EQ(geodesic_status_name(g.summary.status), "time_limit");
     EXPECT_FALSE(g.summary.converged);
     EXPECT_LE(g.summary.energy, g.summary.line_energy);
   }
@@ -457,7 +457,7 @@ TEST(GeodesicRealData, HardCrossPersonPairConvergesWithinTheDefaultBudget) {
   few.max_iterations = 50;
   const Geodesic cut = geodesic(t.skeleton, a, b, few);
   EXPECT_FALSE(cut.summary.converged);
-  EXPECT_EQ(cut.summary.status, "max_iterations");
+  EXPECT_EQ(geodesic_status_name(cut.summary.status), "max_iterations");
   EXPECT_EQ(cut.summary.iterations, 50);
   EXPECT_LT(cut.summary.energy, cut.summary.line_energy);
 }
@@ -555,7 +555,7 @@ TEST(GeodesicDegenerate, ZeroLengthBonesMakeEFlat) {
   for (const auto& o : all_solvers()) {
     const Geodesic g = geodesic(s, a, b, o);
     EXPECT_TRUE(g.summary.converged) << label(o);
-    EXPECT_EQ(g.summary.status, "converged");
+    EXPECT_EQ(geodesic_status_name(g.summary.status), "converged");
     EXPECT_FALSE(g.summary.message.empty());
     EXPECT_EQ(g.summary.iterations, 0);
     EXPECT_EQ(g.summary.length, 0.0);
@@ -576,7 +576,7 @@ TEST(GeodesicDegenerate, DofsThatMoveNothing) {
   for (const auto& o : all_solvers()) {
     SCOPED_TRACE(label(o));
     const Geodesic g = geodesic(s, a, b, o);
-    EXPECT_NE(g.summary.status, "failed") << g.summary.message;
+    EXPECT_NE(geodesic_status_name(g.summary.status), "failed") << g.summary.message;
     EXPECT_LE(g.summary.iterations, o.max_iterations);
     EXPECT_LE(g.summary.energy, g.summary.line_energy);
     // The sphere joint appears twice in F (arm end and nub end).
@@ -604,7 +604,7 @@ TEST(GeodesicDegenerate, SingularStartAndOneIteration) {
     o.max_iterations = 1;
     const Geodesic one = geodesic(s, a, b, o);
     EXPECT_LE(one.summary.iterations, 1);
-    EXPECT_TRUE(one.summary.status == "max_iterations" || one.summary.status == "converged") << one.summary.status;
+    EXPECT_TRUE(geodesic_status_name(one.summary.status) == "max_iterations" || geodesic_status_name(one.summary.status) == "converged") << geodesic_status_name(one.summary.status);
     EXPECT_LE(one.summary.energy, one.summary.line_energy);
   }
 }

@@ -5,7 +5,7 @@
 // numbers. The reference FK is tests/kinematics/numerics_reference.hpp.
 #include <gtest/gtest.h>
 
-#include "../kinematics/numerics_reference.hpp"
+#include "kinematics/numerics_reference.hpp"
 #include "posegeo/geodesic.hpp"
 #include "posegeo/kinematics.hpp"
 #include "posegeo/measures.hpp"
@@ -40,7 +40,7 @@ TEST(MeasureNumerics, IdenticalPosesGiveExactlyZeroForEveryMeasure) {
         EXPECT_EQ(pairwise_distances(s, twice, o)(0, 1), 0.0) << "distance matrix";
       }
       const Geodesic g = geodesic(s, p, p);
-      EXPECT_EQ(g.summary.status, "identical_poses");
+      EXPECT_EQ(geodesic_status_name(g.summary.status), "identical_poses");
       EXPECT_EQ(g.summary.length, 0.0);
       EXPECT_EQ(g.summary.ratio, 1.0);
     }
@@ -114,15 +114,15 @@ void expect_clear_finite(const Skeleton& s, const Geodesic& g, const Eigen::Vect
                          const GeodesicOptions& o) {
   const int N = o.segments;
   const GeodesicSummary& m = g.summary;
-  EXPECT_TRUE(m.status == "converged" || m.status == "max_iterations" || m.status == "identical_poses")
-      << "status '" << m.status << "': " << m.message;
+  EXPECT_TRUE(geodesic_status_name(m.status) == "converged" || geodesic_status_name(m.status) == "max_iterations" || geodesic_status_name(m.status) == "identical_poses")
+      << "status '" << geodesic_status_name(m.status) << "': " << m.message;
   EXPECT_FALSE(m.message.empty());
   ASSERT_EQ(g.curve.rows(), N + 1);
   EXPECT_TRUE(g.curve.allFinite());
   EXPECT_TRUE(g.curve.row(0) == a.transpose());
   EXPECT_TRUE(g.curve.row(N) == b.transpose());
   for (double v : {m.length, m.line_length, m.ratio, m.energy, m.line_energy, m.seconds})
-    EXPECT_TRUE(std::isfinite(v)) << m.status;
+    EXPECT_TRUE(std::isfinite(v)) << geodesic_status_name(m.status);
   EXPECT_LE(m.energy, m.line_energy);
   EXPECT_NEAR(m.length, curve_length(s, g.curve), 1e-12 * (1 + m.length));
   EXPECT_LE(m.iterations, o.solver == GeodesicSolver::GradientDescent ? o.max_iterations : 200);
@@ -141,7 +141,7 @@ TEST(MeasureNumerics, GeodesicOnAnAllZeroLengthSkeletonStopsAtOnce) {
     o.solver = solver;
     const Geodesic g = geodesic(flat, a, b, o);
     expect_clear_finite(flat, g, a, b, o);
-    EXPECT_EQ(g.summary.status, "converged");
+    EXPECT_EQ(geodesic_status_name(g.summary.status), "converged");
     EXPECT_EQ(g.summary.length, 0.0);
     EXPECT_EQ(g.summary.ratio, 1.0);
     EXPECT_TRUE(g.curve == straight_line(a, b, o.segments));
@@ -183,7 +183,7 @@ TEST(MeasureNumerics, GeodesicWithZeroJacobianColumnsConverges) {
     o.solver = solver;
     const Geodesic g = geodesic(s, a, c, o);
     expect_clear_finite(s, g, a, c, o);
-    EXPECT_EQ(g.summary.status, "converged") << g.summary.message;
+    EXPECT_EQ(geodesic_status_name(g.summary.status), "converged") << g.summary.message;
     EXPECT_EQ(g.summary.length, 0.0);
   }
 }

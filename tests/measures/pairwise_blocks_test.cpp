@@ -13,6 +13,7 @@
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/error.hpp"
+#include "measures/pairwise_blocks.hpp"  // (private: the block seam)
 #include "posegeo/pairwise.hpp"
 
 namespace posegeo {

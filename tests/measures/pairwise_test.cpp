@@ -29,6 +29,7 @@
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/npy.hpp"
 #include "posegeo/kinematics.hpp"
+#include "measures/pairwise_blocks.hpp"  // (private: the block seam)
 #include "posegeo/measures.hpp"
 
 namespace posegeo {

@@ -4,10 +4,11 @@
 // bits for any thread count; the §3.3 leave-one-trial-out 1-NN classification
 // through knn equal to the matrix path's.
 #include "posegeo/knn.hpp"
+#include "search/knn_index_access.hpp"
 
 #include <gtest/gtest.h>
 
-#include "posegeo/frame_selection.hpp"
+#include "posegeo/dataset/frame_selection.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -208,7 +209,7 @@ TEST(Knn, GraphSlicesAreTheWholeGraphsRows) {
     const KnnResult whole = index.graph(o);
     for (const Eigen::Index step : {7, 100, 130}) {
       for (Eigen::Index first = 0; first < 300; first += step) {
-        const KnnResult part = index.graph(o, first, step);
+        const KnnResult part = detail::KnnIndexAccess::graph_rows(index, o, first, step);
         const Eigen::Index rows = std::min<Eigen::Index>(step, 300 - first);
         ASSERT_EQ(part.indices.rows(), rows);
         EXPECT_EQ(part.indices, whole.indices.middleRows(first, rows)) << first << " " << step;
@@ -216,8 +217,8 @@ TEST(Knn, GraphSlicesAreTheWholeGraphsRows) {
         EXPECT_EQ(part.pairs_total, static_cast<std::size_t>(rows) * 299);
       }
     }
-    EXPECT_EQ(index.graph(o, 300, 5).indices.rows(), 0);
-    EXPECT_THROW(index.graph(o, 301, 5), UsageError);
+    EXPECT_EQ(detail::KnnIndexAccess::graph_rows(index, o, 300, 5).indices.rows(), 0);
+    EXPECT_THROW(detail::KnnIndexAccess::graph_rows(index, o, 301, 5), UsageError);
   }
 }
 

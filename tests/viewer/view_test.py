@@ -139,10 +139,12 @@ def main():
     run("view", "between", "--asf", asf, f"{run_}@0", f"{run_}@60", "--out", W("between.html"))
     run("view", "embedding", "--asf", asf, walk, run_, "--metric", "geodesic-approx", "--fps", "12",
         "--out", W("embedding.html"))
-    # knn output files, made by hand in the format of cli.md (knn): queries = database rows 0, 1, 2; k = 2.
+    # knn output files with planted distances, in the format of cli.md (knn; absolute file names):
+    # queries = database rows 0, 1, 2; k = 2. Files that knn itself wrote: tests/journeys.
     rows = [(0, run_, 0), (1, run_, 20), (2, run_, 40), (3, run_, 60), (4, walk, 0), (5, walk, 30)]
     with open(W("nn.rows.tsv"), "w") as f:
-        f.write("row\tfile\tindex\n" + "".join(f"{r}\t{p}\t{i}\n" for r, p, i in rows))
+        f.write("row\tfile\tindex\ttime\ttrial\tlabel\n" +
+                "".join(f"{r}\t{os.path.abspath(p)}\t{i}\t{i / 120}\tx\t\n" for r, p, i in rows))
     idx = np.array([[1, 4], [3, 0], [4, 0]], dtype=np.int64)
     dist = np.array([[1.5, 2.25], [0.5, 3.0], [0.125, 7.0]])
     np.save(W("nn.indices.npy"), idx)
@@ -246,7 +248,8 @@ def main():
         if not s:
             continue
         check(s["frameCount"] == n, f"embedding frameCount {s['frameCount']} vs {n} rows of matrix")
-        file, index = labels[k][1], int(labels[k][2])
+        # `file` is relative to the rows file's own folder (docs/cli.md)
+        file, index = os.path.normpath(os.path.join(os.path.dirname(W("rows.tsv")), labels[k][1])), int(labels[k][2])
         check(s["point"]["index"] == index and s["point"]["motion"] == os.path.basename(file),
               f"point {k}: {s['point']} vs rows.tsv {file}@{index}")
         close(np.abs(s["point"]["xy"]), np.abs(X[k]), f"MDS point {k} vs numpy", 1e-6 * max(1.0, np.abs(X).max()))

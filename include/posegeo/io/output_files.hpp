@@ -69,11 +69,5 @@ class OutputFiles {
 // Deletes every registered temporary now. Async-signal-safe (unlink only).
 void remove_temporary_files() noexcept;
 
-// For a writer outside OutputFiles (the MPI-IO matrix, src/mpi): a fresh
-// temporary's name beside `final_path`, unique among processes, threads and
-// reruns, registered (before it exists) so that remove_temporary_files() deletes
-// it; release_temporary() once it has been renamed or removed.
-std::string temporary_beside(const std::string& final_path);
-void release_temporary(const std::string& tmp) noexcept;
 
 }  // namespace posegeo

@@ -9,8 +9,9 @@
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/bvh.hpp"
-#include "posegeo/motion_loader.hpp"
-#include "posegeo/pose_set.hpp"
+#include "posegeo/dataset/motion_loader.hpp"
+#include "posegeo/dataset/pose_set.hpp"
+#include "posegeo/dataset/rows_tsv.hpp"
 
 namespace posegeo {
 namespace {
@@ -90,8 +91,12 @@ TEST(PoseSet, RowsLabelsAndFramesFollowTheSelection) {
   EXPECT_DOUBLE_EQ(set.rows[second + 3].time, 6 / 120.0);
   EXPECT_EQ(set.theta.row(second + 3), b.theta.row(6));
   EXPECT_EQ(set.trials[1], "16_15");
-  const std::string tsv = set.labels_tsv();
-  EXPECT_EQ(tsv.rfind("row\tfile\tindex\ttime\ttrial\tlabel\n0\t" + files[0] + "\t0\t0\t16_35\t\n", 0), 0u) << tsv.substr(0, 200);
+  // Its rows file read back names the same frames (the file's own path from here).
+  const std::vector<RowLabel> rows = parse_rows_tsv(rows_tsv(set), "rows.tsv");
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(set.size()));
+  EXPECT_TRUE(std::filesystem::equivalent(rows[second + 3].file, files[1]));
+  EXPECT_EQ(rows[second + 3].index, 6);
+  EXPECT_EQ(rows[second + 3].trial, "16_15");
 }
 
 }  // namespace

@@ -1,11 +1,11 @@
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
 
 #include <sys/stat.h>
 
 #include <cstdlib>
 #include <map>
 
-#include "../io/text_scan.hpp"
+#include "io/text_scan.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/io/text_file.hpp"
 

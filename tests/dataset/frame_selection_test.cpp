@@ -10,7 +10,7 @@
 #include <string>
 
 #include "posegeo/error.hpp"
-#include "posegeo/frame_selection.hpp"
+#include "posegeo/dataset/frame_selection.hpp"
 #include "posegeo/threads.hpp"
 
 namespace posegeo {

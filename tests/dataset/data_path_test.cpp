@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "posegeo/data_path.hpp"
+#include "posegeo/dataset/data_path.hpp"
 #include "posegeo/error.hpp"
 
 namespace posegeo {

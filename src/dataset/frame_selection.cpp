@@ -1,4 +1,4 @@
-#include "posegeo/frame_selection.hpp"
+#include "posegeo/dataset/frame_selection.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -1,9 +1,11 @@
-#include "posegeo/pose_set.hpp"
+#include "posegeo/dataset/pose_set.hpp"
 
 #include <charconv>
 #include <cstring>
 #include <filesystem>
+#include <map>
 
+#include "posegeo/dataset/rows_tsv.hpp"
 #include "posegeo/error.hpp"
 
 namespace posegeo {
@@ -20,18 +22,6 @@ std::vector<int> PoseSet::row_motions() const {
   std::vector<int> m(rows.size());
   for (std::size_t r = 0; r < rows.size(); ++r) m[r] = rows[r].motion;
   return m;
-}
-
-std::string PoseSet::labels_tsv() const {
-  std::string tsv = "row\tfile\tindex\ttime\ttrial\tlabel\n";
-  char buf[32];
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    const PoseRow& row = rows[r];
-    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, row.time);
-    tsv += std::to_string(r) + "\t" + files[row.motion] + "\t" + std::to_string(row.frame) + "\t" +
-           std::string(buf, end) + "\t" + trials[row.motion] + "\t" + labels[row.motion] + "\n";
-  }
-  return tsv;
 }
 
 PoseSet make_pose_set(std::shared_ptr<const Skeleton> reference, const std::vector<MotionOnModel>& motions,
@@ -86,6 +76,44 @@ PoseSet load_pose_set(MotionLoader& loader, const std::vector<std::string>& file
   std::vector<MotionOnModel> motions;
   for (const std::string& f : files) motions.push_back({f, &loader.motion(f), model.get(), ""});
   return make_pose_set(std::move(model), motions, frames);
+}
+
+}  // namespace posegeo
+
+namespace posegeo {
+
+PoseSet load_pose_set(MotionLoader& loader, const std::vector<RowLabel>& rows, int threads) {
+  if (rows.empty()) throw UsageError("no rows given");
+  std::vector<std::string> files;
+  std::map<std::string, int> motion_of;
+  for (const RowLabel& r : rows)
+    if (motion_of.emplace(r.file, static_cast<int>(files.size())).second) files.push_back(r.file);
+  PoseSet set;
+  set.model = loader.shared_model(files.front());
+  loader.load(files, threads);
+  set.files = files;
+  set.labels.assign(files.size(), "");
+  for (const std::string& f : files) {
+    set.trials.push_back(trial_name(f));
+    set.fps.push_back(loader.motion(f).fps);
+  }
+  set.theta.resize(static_cast<Eigen::Index>(rows.size()), set.model->dofs);
+  set.root.resize(static_cast<Eigen::Index>(rows.size()), 6);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const RowLabel& r = rows[i];
+    const int m = motion_of.at(r.file);
+    const Motion& motion = loader.motion(r.file);
+    if (r.index >= motion.frames())
+      throw InputError(r.file, 0, "row " + std::to_string(i) + " asks for frame " + std::to_string(r.index) + " of " +
+                                      std::to_string(motion.frames()));
+    if (set.labels[m].empty()) set.labels[m] = r.label;
+    set.rows.push_back({m, static_cast<int>(r.index), r.index / motion.fps});
+    set.theta.row(static_cast<Eigen::Index>(i)) = motion.theta.row(r.index);
+    const bool has_root = motion.root.rows() == motion.frames() && motion.root.cols() == 6;
+    if (has_root) set.root.row(static_cast<Eigen::Index>(i)) = motion.root.row(r.index);
+    else set.root.row(static_cast<Eigen::Index>(i)).setZero();
+  }
+  return set;
 }
 
 }  // namespace posegeo

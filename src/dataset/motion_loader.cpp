@@ -1,4 +1,4 @@
-#include "posegeo/motion_loader.hpp"
+#include "posegeo/dataset/motion_loader.hpp"
 
 #include <atomic>
 #include <cctype>
@@ -65,6 +65,12 @@ Skeleton read_model(const std::string& path) {
 
 MotionLoader::MotionLoader(LoadOptions options) : options_(std::move(options)) {
   if (options_.source_fps) check_range("--source-fps", *options_.source_fps, kMinFrameRate, kMaxFrameRate, "Hz");
+}
+
+MotionLoader::MotionLoader(std::shared_ptr<const Skeleton> reference, LoadOptions options)
+    : MotionLoader(std::move(options)) {
+  if (!reference || !reference->finalized()) throw UsageError("MotionLoader: the reference model is not finalized");
+  reference_ = std::move(reference);
 }
 
 std::shared_ptr<const Skeleton> MotionLoader::shared_model(const std::string& first_motion) {
