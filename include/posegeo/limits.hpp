@@ -35,7 +35,9 @@ std::size_t parse_size(std::string_view text, std::string_view name = "--max-mem
 // "3.8 GiB", "512 MiB".
 std::string size_text(double bytes);
 // Throws InputError(file, line, "<what> needs X, more than posegeo's memory limit of Y
-// (raise it with --max-memory SIZE or POSEGEO_MAX_MEMORY)") when bytes > memory_limit().
-void check_memory(double bytes, const std::string& what, const std::string& file, long line = 0);
+// (raise it with --max-memory SIZE or POSEGEO_MAX_MEMORY)") when bytes > memory_limit();
+// `advice` (how to ask for less, e.g. "or keep fewer frames with --stride K") follows it.
+void check_memory(double bytes, const std::string& what, const std::string& file, long line = 0,
+                  const std::string& advice = {});
 
 }  // namespace posegeo

@@ -112,13 +112,15 @@ std::string size_text(double bytes) {
   return buf;
 }
 
-void check_memory(double bytes, const std::string& what, const std::string& file, long line) {
+void check_memory(double bytes, const std::string& what, const std::string& file, long line,
+                  const std::string& advice) {
   const std::size_t limit = memory_limit();
   if (!(bytes > static_cast<double>(limit))) return;
   throw InputError(file, line, what + " needs " + size_text(bytes) + ", more than posegeo's memory limit of " +
                                    size_text(static_cast<double>(limit)) +
                                    " (3/4 of the available memory by default; raise it with --max-memory SIZE "
-                                   "or POSEGEO_MAX_MEMORY=SIZE, e.g. 64G)");
+                                   "or POSEGEO_MAX_MEMORY=SIZE, e.g. 64G)" +
+                                   (advice.empty() ? "" : " " + advice));
 }
 
 }  // namespace posegeo
