@@ -20,43 +20,15 @@ struct ViewArgs {
   std::string out, metric = "geodesic-approx", knn, show, title;
   std::vector<std::string> inputs, queries;
   double fps = 0;
-  int segments = 10, stride = 0, threads = 0, max_queries = 50;
+  long stride = 0;
+  int segments = 10, threads = 0, max_queries = 50;
   bool limits = false, pose_only = false, json = false;
 };
-
-// A motion's drawing skeleton and joint positions of every `step`-th frame, on its
-// own model (any format) unless --asf names another: the library's loading path.
-struct Loaded {
-  view::Json skeleton;
-  RowMatrixXd positions;
-  double fps = 120;
-};
-Loaded load_positions(const LoadArgs& load, const std::string& path, int step, bool pose_only) {
-  LoadArgs own = load;
-  if (is_bvh_path(path)) own.asf.clear();  // a BVH is drawn on its own hierarchy
-  MotionLoader loader = make_loader(own);
-  const Skeleton& s = loader.model(path);
-  const Motion& m = loader.motion(path);
-  Loaded l;
-  l.skeleton = view::skeleton_json(s);
-  l.fps = m.fps / step;
-  const int n = (m.frames() + step - 1) / step;
-  l.positions.resize(n, 3 * s.joints());
-  for (int i = 0; i < n; ++i) {
-    const Eigen::VectorXd theta = m.theta.row(i * step).transpose();
-    l.positions.row(i) = (pose_only ? forward_kinematics(s, theta)
-                                    : forward_kinematics_global(s, theta, m.root.row(i * step).transpose()))
-                             .transpose();
-  }
-  return l;
-}
 
 std::string base_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
 void check_out(const ViewArgs& a) {
-  if (a.out.size() < 5 || (a.out.compare(a.out.size() - 5, 5, ".html") != 0 && a.out.compare(a.out.size() - 4, 4, ".htm") != 0))
-    throw UsageError("--out " + a.out + ": expected a .html path");
-  if (!view::page_available()) throw UsageError("view: " + view::page_missing_message());
+  view::check_page_path("--out", a.out);
   std::vector<std::string> inputs = a.inputs;
   inputs.insert(inputs.end(), a.queries.begin(), a.queries.end());
   if (!a.knn.empty())
@@ -71,7 +43,7 @@ FrameSelection selection_of(const ViewArgs& a) {
   return sel;
 }
 
-void finish(const ViewArgs& a, view::Json data, view::Json summary) {
+void finish(const ViewArgs& a, view::Json& data, view::Json summary) {  // data by reference: no copy
   if (!a.title.empty()) data["title"] = a.title;
   view::write_page(a.out, data);
   summary["out"] = a.out;
@@ -86,16 +58,30 @@ void finish(const ViewArgs& a, view::Json data, view::Json summary) {
 
 void run_motion(const ViewArgs& a) {
   check_out(a);
+  const FrameSelection sel = selection_of(a);
   std::vector<view::Actor> actors;
   long frames = 0;
+  double coordinates = 0;
   for (const auto& path : a.inputs) {
-    const int step = a.stride > 0 ? a.stride : 1;
-    if (a.fps > 0) throw UsageError("view motion: use --stride K to thin the frames");
-    Loaded l = load_positions(a.load, path, step, a.pose_only);
-    frames += l.positions.rows();
-    actors.push_back({base_name(path), l.fps, std::move(l.skeleton), std::move(l.positions)});
+    // Each motion on its own model (any format) unless --asf names another; a BVH is drawn on
+    // its own hierarchy.
+    LoadArgs own = a.load;
+    if (is_bvh_path(path)) own.asf.clear();
+    MotionLoader loader = make_loader(own);
+    const Skeleton& s = loader.model(path);
+    const Motion& m = loader.motion(path);
+    const std::vector<int> idx = sel.apply(m.frames(), m.fps, path);
+    frames += static_cast<long>(idx.size());
+    coordinates += static_cast<double>(idx.size()) * 3 * s.joints();
+    view::check_page_memory(coordinates, "the page of " + std::to_string(frames) + " frames", path,
+                            "or keep fewer frames with --stride K");
+    const double step = a.stride > 0 ? static_cast<double>(a.stride) : 1.0;
+    actors.push_back({base_name(path), m.fps / step, view::skeleton_json(s),
+                      view::motion_positions(s, m, idx, a.pose_only)});
   }
-  finish(a, view::motion_scene(actors), {{"scene", "motion"}, {"motions", a.inputs.size()}, {"frames", frames}});
+  view::Json data = view::motion_scene(actors);
+  actors.clear();  // the positions are in `data` now
+  finish(a, data, {{"scene", "motion"}, {"motions", a.inputs.size()}, {"frames", frames}});
 }
 
 void run_between(const ViewArgs& a) {
@@ -104,6 +90,9 @@ void run_between(const ViewArgs& a) {
   MotionLoader loader = make_loader(a.load);
   const Skeleton& s = loader.model(parse_pose_ref(a.inputs[0]).file);
   const Eigen::VectorXd p = loader.pose(a.inputs[0]), q = loader.pose(a.inputs[1]);
+  view::check_page_memory(2.0 * (a.segments + 1) * 3 * s.joints(),
+                          "the page of two curves of " + std::to_string(a.segments) + " segments", s.source,
+                          "or use fewer --segments");
   view::BetweenOptions o;
   o.segments = a.segments;
   o.limits = a.limits;
@@ -125,6 +114,9 @@ void run_embedding(const ViewArgs& a) {
     view::EmbeddingGroup g;
     g.label = base_name(path);
     const std::vector<int> idx = sel.apply(m.frames(), m.fps, path);
+    // The same count as `matrix`'s (and MDS's copies), before any matrix is built.
+    view::check_embedding_memory(static_cast<double>(n) + static_cast<double>(idx.size()), s.joints(), path,
+                                 "or keep fewer frames with --fps F or --stride K");
     g.thetas.resize(static_cast<long>(idx.size()), s.dofs);
     for (std::size_t i = 0; i < idx.size(); ++i) {
       g.thetas.row(static_cast<long>(i)) = m.theta.row(idx[i]);
@@ -194,8 +186,13 @@ void run_neighbours(const ViewArgs& a) {
   auto pose_of = [&](const std::string& file, long index) {
     return loader.pose(resolve(file) + "@" + std::to_string(index));
   };
+  const std::vector<long> shown = parse_show(a.show, q, a.max_queries);
+  view::check_page_memory(static_cast<double>(shown.size()) * static_cast<double>(k.indices.cols() + 1) * 3 *
+                              s.joints(),
+                          "the page of " + std::to_string(shown.size()) + " queries and their neighbours",
+                          a.knn + ".indices.npy", "or show fewer queries with --show or --max-queries");
   std::vector<view::NeighbourQuery> queries;
-  for (long qi : parse_show(a.show, q, a.max_queries)) {
+  for (long qi : shown) {
     view::NeighbourQuery nq;
     if (a.queries.empty()) {
       const auto& r = k.rows[static_cast<std::size_t>(qi)];

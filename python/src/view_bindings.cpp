@@ -4,11 +4,13 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include "bindings.hpp"
 #include "posegeo/frame_selection.hpp"
 #include "posegeo/error.hpp"
 #include "posegeo/io/amc.hpp"
+#include "posegeo/io/output_files.hpp"
 #include "../../src/view/view.hpp"  // the viewer layer is private (its scene data is JSON)
 
 namespace posegeo::python {
@@ -21,54 +23,76 @@ std::string label_of(const py::object& labels, std::size_t i, const Motion& m) {
   return "motion " + std::to_string(i);
 }
 
+// The name of motion i in messages: its file, else its place in the list.
+std::string file_of(const Motion& m, std::size_t i) {
+  return m.source.empty() ? "motions[" + std::to_string(i) + "]" : m.source;
+}
+
 std::string view_page(const std::string& scene, const std::filesystem::path& out, const Skeleton& s,
                       const py::list& motions, const py::object& labels, const py::object& a, const py::object& b,
-                      int segments, bool limits, const std::string& metric, int stride, const py::object& knn,
+                      int segments, bool limits, const std::string& metric, long stride, const py::object& knn,
                       const py::object& queries, bool pose_only, const std::string& title) {
-  if (!view::page_available()) throw UsageError(view::page_missing_message());
+  // The CLI's output rules (OutputFiles), checked before any work: a .html path that is none of
+  // the inputs (the skeleton's and motions' files, the knn files and the files they name).
+  view::check_page_path("out", out.string());
   if (!labels.is_none() && py::len(labels) != motions.size())
     throw UsageError("view: labels must have one entry per motion");
   if (stride < 0) throw UsageError("view: stride must be positive");
+  std::vector<std::string> inputs = {s.source};
+  for (const auto& m : motions) inputs.push_back(py::cast<const Motion&>(m).source);
+  std::optional<view::KnnFiles> nn;
+  std::string prefix;
+  if (scene == "neighbours" && !knn.is_none()) {
+    prefix = py::cast<std::filesystem::path>(knn).string();
+    for (const char* ext : {".indices.npy", ".distances.npy", ".rows.tsv"}) inputs.push_back(prefix + ext);
+    nn = view::read_knn(prefix);
+    for (const auto& r : nn->rows) inputs.push_back(r.file);
+  }
+  check_outputs({out.string()}, inputs);
+  FrameSelection every;
+  if (stride > 0) every.stride = stride;
   view::Json data;
   if (scene == "motion") {
     if (motions.empty()) throw UsageError("view('motion'): give motions=[...]");
-    const int step = stride > 0 ? stride : 1;
+    const double step = stride > 0 ? static_cast<double>(stride) : 1.0;
     std::vector<view::Actor> actors;
+    double coordinates = 0;
+    long frames = 0;
     for (std::size_t i = 0; i < motions.size(); ++i) {
       const Motion& m = py::cast<const Motion&>(motions[i]);
       if (m.dofs() != s.dofs) throw UsageError("view: motion " + std::to_string(i) + " does not fit the skeleton");
-      Motion thin = m;
-      FrameSelection every;
-      every.stride = step;
       const std::vector<int> idx = every.apply(m.frames(), m.fps, m.source);
-      thin.theta.resize(static_cast<long>(idx.size()), m.dofs());
-      thin.root.resize(static_cast<long>(idx.size()), 6);
-      for (std::size_t k = 0; k < idx.size(); ++k) {
-        thin.theta.row(static_cast<long>(k)) = m.theta.row(idx[k]);
-        thin.root.row(static_cast<long>(k)) = pose_only ? Eigen::RowVectorXd::Zero(6) : Eigen::RowVectorXd(m.root.row(idx[k]));
-      }
-      actors.push_back({label_of(labels, i, m), m.fps / step, view::skeleton_json(s), view::global_positions(s, thin)});
+      frames += static_cast<long>(idx.size());
+      coordinates += static_cast<double>(idx.size()) * 3 * s.joints();
+      view::check_page_memory(coordinates, "the page of " + std::to_string(frames) + " frames", file_of(m, i),
+                              "or keep fewer frames with stride=K");
+      actors.push_back({label_of(labels, i, m), m.fps / step, view::skeleton_json(s),
+                        view::motion_positions(s, m, idx, pose_only)});
     }
     data = view::motion_scene(actors);
   } else if (scene == "between") {
     if (a.is_none() || b.is_none()) throw UsageError("view('between'): give the two poses a=θ₁, b=θ₂");
     const CArray ca = py::cast<CArray>(a), cb = py::cast<CArray>(b);
+    view::check_page_memory(2.0 * (segments + 1) * 3 * s.joints(),
+                            "the page of two curves of " + std::to_string(segments) + " segments", s.source,
+                            "or use fewer segments=");
     view::BetweenOptions o;
     o.segments = segments;
     o.limits = limits;
     data = view::between_scene(s, as_pose(ca, s, "a"), as_pose(cb, s, "b"), "a", "b", o);
   } else if (scene == "embedding") {
     if (motions.empty()) throw UsageError("view('embedding'): give motions=[...]");
-    const int step = stride > 0 ? stride : 10;
+    if (stride == 0) every.stride = 10;
     std::vector<view::EmbeddingGroup> groups;
+    double n = 0;
     for (std::size_t i = 0; i < motions.size(); ++i) {
       const Motion& m = py::cast<const Motion&>(motions[i]);
       if (m.dofs() != s.dofs) throw UsageError("view: motion " + std::to_string(i) + " does not fit the skeleton");
       view::EmbeddingGroup g;
       g.label = label_of(labels, i, m);
-      FrameSelection every;
-      every.stride = step;
       const std::vector<int> idx = every.apply(m.frames(), m.fps, m.source);
+      n += static_cast<double>(idx.size());
+      view::check_embedding_memory(n, s.joints(), file_of(m, i), "or keep fewer frames with a larger stride=K");
       g.thetas.resize(static_cast<long>(idx.size()), s.dofs);
       for (std::size_t k = 0; k < idx.size(); ++k) {
         g.thetas.row(static_cast<long>(k)) = m.theta.row(idx[k]);
@@ -82,9 +106,11 @@ std::string view_page(const std::string& scene, const std::filesystem::path& out
     py::gil_scoped_release release;
     data = view::embedding_scene(s, groups, o);
   } else if (scene == "neighbours") {
-    if (knn.is_none()) throw UsageError("view('neighbours'): give knn=PREFIX (posegeo knn's output)");
-    const std::string prefix = py::cast<std::filesystem::path>(knn).string();
-    const view::KnnFiles k = view::read_knn(prefix);
+    if (!nn) throw UsageError("view('neighbours'): give knn=PREFIX (posegeo knn's output)");
+    view::check_page_memory(static_cast<double>(nn->indices.rows()) * static_cast<double>(nn->indices.cols() + 1) * 3 *
+                                s.joints(),
+                            "the page of " + std::to_string(nn->indices.rows()) + " queries and their neighbours",
+                            prefix + ".indices.npy", "or give knn files of fewer queries");
     std::map<std::string, Motion> loaded;
     auto pose = [&](const std::string& file, long index) -> Eigen::VectorXd {
       auto it = loaded.find(file);
@@ -96,23 +122,23 @@ std::string view_page(const std::string& scene, const std::filesystem::path& out
     RowMatrixXd qs;
     if (!queries.is_none()) {
       qs = as_poses(py::cast<CArray>(queries), s, "queries");
-      if (qs.rows() != k.indices.rows()) throw UsageError("view: queries must have one row per row of the knn files");
-    } else if (k.indices.rows() > static_cast<long>(k.rows.size())) {
+      if (qs.rows() != nn->indices.rows()) throw UsageError("view: queries must have one row per row of the knn files");
+    } else if (nn->indices.rows() > static_cast<long>(nn->rows.size())) {
       throw UsageError("view: more knn queries than database rows: give queries=θs");
     }
     std::vector<view::NeighbourQuery> list;
-    for (long q = 0; q < k.indices.rows(); ++q) {
+    for (long q = 0; q < nn->indices.rows(); ++q) {
       view::NeighbourQuery nq;
       if (qs.rows() > 0) {
         nq.label = "query " + std::to_string(q);
         nq.theta = qs.row(q).transpose();
       } else {
         nq.label = "row " + std::to_string(q);
-        nq.theta = pose(k.rows[q].file, k.rows[q].index);
+        nq.theta = pose(nn->rows[q].file, nn->rows[q].index);
       }
-      for (long j = 0; j < k.indices.cols(); ++j) {
-        const auto& r = k.rows[static_cast<std::size_t>(k.indices(q, j))];
-        nq.neighbours.push_back({static_cast<long>(k.indices(q, j)), r.file, r.index, k.distances(q, j), pose(r.file, r.index)});
+      for (long j = 0; j < nn->indices.cols(); ++j) {
+        const auto& r = nn->rows[static_cast<std::size_t>(nn->indices(q, j))];
+        nq.neighbours.push_back({static_cast<long>(nn->indices(q, j)), r.file, r.index, nn->distances(q, j), pose(r.file, r.index)});
       }
       list.push_back(std::move(nq));
     }
@@ -131,7 +157,7 @@ void init_view(py::module_& m) {
   m.def("view", &view_page, py::arg("scene"), py::arg("out"), py::arg("skeleton"),
         py::arg("motions") = py::list(), py::kw_only(), py::arg("labels") = py::none(), py::arg("a") = py::none(),
         py::arg("b") = py::none(), py::arg("segments") = 10, py::arg("limits") = false,
-        py::arg("metric") = "geodesic-approx", py::arg("stride") = 0, py::arg("knn") = py::none(),
+        py::arg("metric") = "geodesic-approx", py::arg("stride") = 0L, py::arg("knn") = py::none(),
         py::arg("queries") = py::none(), py::arg("pose_only") = false, py::arg("title") = "",
         R"doc(view(scene, out, skeleton, motions=[], *, labels=None, a=None, b=None, segments=10, limits=False,
      metric="geodesic-approx", stride=0, knn=None, queries=None, pose_only=False, title="") -> str
@@ -147,8 +173,13 @@ scene:
   "neighbours"  posegeo knn's files knn=PREFIX (PREFIX.indices.npy, .distances.npy, .rows.tsv); the
                 rows' AMC files are read onto `skeleton`; queries are the database rows unless
                 `queries` (q × dofs) gives the query poses.
-labels: one per motion (default: the motion's file name). Raises ValueError when the page was not
-built (no npm at build time) or on bad arguments, FormatError on bad knn files.)doc");
+labels: one per motion (default: the motion's file name).
+`out` follows posegeo's output rules (docs/limits.md, "Outputs"), checked before any work: it ends
+in .html (or .htm) and is none of the inputs (the skeleton's and motions' files, the knn files and
+the motions they name); it is written whole or not at all. A page whose data would pass the memory
+limit (docs/limits.md, "Memory") is refused before it is built.
+Raises ValueError when the page was not built (no npm at build time), on bad arguments or a bad
+`out`; FormatError on bad knn files or past the memory limit.)doc");
 }
 
 }  // namespace posegeo::python

@@ -7,9 +7,10 @@
 #include "posegeo/error.hpp"
 #include "posegeo/geodesic.hpp"
 #include "posegeo/io/bvh.hpp"
-#include "posegeo/io/text_file.hpp"
+#include "posegeo/io/output_files.hpp"
 #include "posegeo/kinematics.hpp"
 #include "posegeo/learn/mds.hpp"
+#include "posegeo/limits.hpp"
 #include "posegeo/pairwise.hpp"
 
 // The page bundled from viewer/ by the build (page_blob.cpp); empty when npm was missing.
@@ -24,8 +25,15 @@ constexpr const char* kDataMarker = "/*POSEGEO_DATA*/";
 
 double round7(double v) { return std::isfinite(v) ? std::round(v * 1e7) / 1e7 : 0.0; }
 
-Json vec_json(const Eigen::Ref<const Eigen::VectorXd>& F) {
+// An array of n values, allocated once (push_back's doubling would hold up to 3n while it grows).
+Json array_of(Eigen::Index n) {
   Json a = Json::array();
+  a.get_ref<Json::array_t&>().reserve(static_cast<std::size_t>(n));
+  return a;
+}
+
+Json vec_json(const Eigen::Ref<const Eigen::VectorXd>& F) {
+  Json a = array_of(F.size());
   for (Eigen::Index i = 0; i < F.size(); ++i) a.push_back(round7(F[i]));
   return a;
 }
@@ -44,6 +52,26 @@ std::string page_missing_message() {
          "re-run cmake and rebuild (the build bundles viewer/ with three.js; see viewer/README.md)";
 }
 
+void check_page_path(const std::string& option, const std::string& path) {
+  const auto ends = [&](std::string_view tail) {
+    return path.size() > tail.size() && path.compare(path.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  if (!ends(".html") && !ends(".htm")) throw UsageError(option + " " + path + ": expected a .html path");
+  if (!page_available()) throw UsageError("view: " + page_missing_message());
+}
+
+void check_page_memory(double coordinates, const std::string& what, const std::string& file,
+                       const std::string& advice) {
+  check_memory(kPageBytesPerCoordinate * coordinates, what, file, 0, advice);
+}
+
+void check_embedding_memory(double n, int joints, const std::string& file, const std::string& advice) {
+  const std::string rows = std::to_string(static_cast<long>(n));
+  check_memory(kPageBytesPerCoordinate * n * 3 * joints + 3 * 8 * n * n,
+               "the embedding of " + rows + " frames (a " + rows + " x " + rows + " matrix and its MDS)", file, 0,
+               advice);
+}
+
 Json skeleton_json(const Skeleton& s) {
   Json parents = Json::array({-1});
   for (const Bone& b : s.bones) parents.push_back(b.parent + 1);
@@ -51,16 +79,21 @@ Json skeleton_json(const Skeleton& s) {
 }
 
 Json positions_json(const Eigen::Ref<const RowMatrixXd>& F) {
-  Json a = Json::array();
+  Json a = array_of(F.size());
   for (Eigen::Index r = 0; r < F.rows(); ++r)
     for (Eigen::Index c = 0; c < F.cols(); ++c) a.push_back(round7(F(r, c)));
   return a;
 }
 
-RowMatrixXd global_positions(const Skeleton& s, const Motion& m) {
-  RowMatrixXd F(m.frames(), 3 * s.joints());
-  for (int f = 0; f < m.frames(); ++f)
-    F.row(f) = forward_kinematics_global(s, m.theta.row(f).transpose(), m.root.row(f).transpose()).transpose();
+RowMatrixXd motion_positions(const Skeleton& s, const Motion& m, const std::vector<int>& frames, bool pose_only) {
+  RowMatrixXd F(static_cast<Eigen::Index>(frames.size()), 3 * s.joints());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const Eigen::VectorXd theta = m.theta.row(frames[i]).transpose();
+    F.row(static_cast<Eigen::Index>(i)) =
+        (pose_only ? forward_kinematics(s, theta)
+                   : forward_kinematics_global(s, theta, m.root.row(frames[i]).transpose()))
+            .transpose();
+  }
   return F;
 }
 
@@ -190,26 +223,50 @@ Json scene_list(const std::vector<std::pair<std::string, Json>>& named_scenes, c
   return {{"scene", "pages"}, {"title", title}, {"pages", std::move(pages)}};
 }
 
-std::string render_page(const Json& data) {
+namespace {
+
+// The JSON text straight into the page's file, '<' as \u003c: inside <script> '<' only occurs
+// in strings, where \u003c reads the same and no "</script>" can end the element early.
+class PageText final : public nlohmann::detail::output_adapter_protocol<char> {
+ public:
+  PageText(OutputFiles& files, std::size_t i) : files_(files), i_(i) { buf_.reserve(kChunk + 8); }
+  void write_character(char c) override { put(c); }
+  void write_characters(const char* s, std::size_t n) override {
+    for (std::size_t k = 0; k < n; ++k) put(s[k]);
+  }
+  void flush() {
+    files_.write(i_, buf_);
+    buf_.clear();
+  }
+
+ private:
+  static constexpr std::size_t kChunk = std::size_t{1} << 16;
+  void put(char c) {
+    if (c == '<') buf_ += "\\u003c";
+    else buf_ += c;
+    if (buf_.size() >= kChunk) flush();
+  }
+  OutputFiles& files_;
+  std::size_t i_;
+  std::string buf_;
+};
+
+}  // namespace
+
+void write_page(const std::string& path, const Json& data) {
   if (!page_available()) throw UsageError(page_missing_message());
   const std::string_view page(posegeo_viewer_page_begin,
                               static_cast<std::size_t>(posegeo_viewer_page_end - posegeo_viewer_page_begin));
-  // Inside <script>: '<' only occurs in strings, where \u003c reads the same and no
-  // "</script>" can end the element early.
-  std::string json = data.dump(-1, ' ', false, Json::error_handler_t::replace);
-  std::string safe;
-  safe.reserve(json.size() + 64);
-  for (char c : json) {
-    if (c == '<') safe += "\\u003c";
-    else safe += c;
-  }
   const std::size_t at = page.find(kDataMarker);
-  std::string out;
-  out.reserve(page.size() + safe.size());
-  out.append(page.substr(0, at)).append(safe).append(page.substr(at + std::string_view(kDataMarker).size()));
-  return out;
+  OutputFiles files;
+  const std::size_t i = files.open(path);
+  files.write(i, page.substr(0, at));
+  const auto text = std::make_shared<PageText>(files, i);
+  // As Json::dump(-1, ' ', false, replace) would: compact, UTF-8, bad bytes as U+FFFD.
+  nlohmann::detail::serializer<Json>(text, ' ', Json::error_handler_t::replace).dump(data, false, false, 0);
+  text->flush();
+  files.write(i, page.substr(at + std::string_view(kDataMarker).size()));
+  files.publish();
 }
-
-void write_page(const std::string& path, const Json& data) { write_file_atomic(path, render_page(data)); }
 
 }  // namespace posegeo::view

@@ -17,10 +17,27 @@ namespace posegeo::view {
 
 using Json = nlohmann::ordered_json;
 
-// True when the build bundled the page (npm was there); otherwise render_page throws.
+// True when the build bundled the page (npm was there); otherwise write_page throws.
 bool page_available();
 // What to do when it is not.
 std::string page_missing_message();
+
+// ---- what a page may be and cost (docs/limits.md, "Memory" and "Outputs"), checked by every
+// entry point (the CLI, Python) before any work.
+// The page's path ends in .html (or .htm) and the page was built, else UsageError naming
+// `option` ("--out", "out"). The caller then checks it against its inputs (check_outputs).
+void check_page_path(const std::string& option, const std::string& path);
+// Each joint coordinate a page draws takes 8 bytes as a double, 16 as a JSON value and at most
+// 25 as text ("-1.2345678901234567e+308,"): the text is streamed to the file, but a browser
+// must hold it, so a page stays within the limit too.
+inline constexpr double kPageBytesPerCoordinate = 8 + 16 + 25;
+// check_memory of a page of `coordinates` joint coordinates: InputError naming `file`,
+// `what` the page, `advice` how to ask for less ("or keep fewer frames with --stride K").
+void check_page_memory(double coordinates, const std::string& what, const std::string& file,
+                       const std::string& advice);
+// The same for the embedding of n frames on `joints` joints: its poses, and its n × n distance
+// matrix with classical MDS's two n × n working copies (the double-centred Gram, a solver's).
+void check_embedding_memory(double n, int joints, const std::string& file, const std::string& advice);
 
 // The drawing model of a skeleton: {"joints": names, "parents": joint index of each joint's
 // parent (-1 for the root)}: joint j > 0 is the end of bone j−1 and its parent joint is
@@ -31,8 +48,9 @@ Json skeleton_json(const Skeleton& s);
 // Joint positions of frames, F stacked per row (frames × 3·joints), as the flat array the
 // page reads, rounded to 1e-7 (length units; the tests compare to 1e-6).
 Json positions_json(const Eigen::Ref<const RowMatrixXd>& F);
-// Global F (root channels applied) of every frame of a motion: frames × 3·joints.
-RowMatrixXd global_positions(const Skeleton& s, const Motion& m);
+// F of the frames `frames` of a motion, frames × 3·joints: global (root channels applied, as
+// fk --global) or pose-only (root at the origin, unrotated).
+RowMatrixXd motion_positions(const Skeleton& s, const Motion& m, const std::vector<int>& frames, bool pose_only);
 // Pose-only F of every row of `thetas`.
 RowMatrixXd pose_positions(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas);
 
@@ -107,9 +125,8 @@ Json neighbours_scene(const Skeleton& s, const std::vector<NeighbourQuery>& quer
 // Several scenes in one page (reproduce's results/viewer.html): a menu switches between them.
 Json scene_list(const std::vector<std::pair<std::string, Json>>& named_scenes, const std::string& title);
 
-// The page with `data` embedded; throws UsageError when the page was not built.
-std::string render_page(const Json& data);
-// render_page, written atomically.
+// The page with `data` embedded, written through OutputFiles (temporary, then rename) with the
+// JSON streamed into it, never held as text; throws UsageError when the page was not built.
 void write_page(const std::string& path, const Json& data);
 
 }  // namespace posegeo::view

@@ -194,6 +194,94 @@ TEST_F(CliHardening, TheMemoryLimitIsNamedWithHowToRaiseIt) {
   EXPECT_EQ(fs::file_size(d / "D.npy"), 128u + 100 * 100 * 8);
 }
 
+// ---------------------------------------------------------------- the viewer
+
+// The scene data a page embeds (its <script id="posegeo-data">).
+nlohmann::json page_data(const fs::path& page) {
+  const std::string text = slurp(page), open = "id=\"posegeo-data\">";
+  const std::size_t at = text.find(open), end = text.find("</script>", at);
+  if (at == std::string::npos || end == std::string::npos) return nullptr;
+  return nlohmann::json::parse(text.substr(at + open.size(), end - at - open.size()));
+}
+
+// The peak memory a limit test allows beyond the limit: the process itself (its code and
+// libraries, about 10 MiB) and the AMC's text, which is read whole and counted by no limit.
+long slack_kib(const fs::path& amc) { return 16 * 1024 + static_cast<long>(fs::file_size(amc) / 1024); }
+
+TEST_F(CliHardening, AViewPageIsCountedAgainstTheMemoryLimitBeforeItIsBuilt) {
+  // mini.asf: 6 joints. Frames: 100,000 x 15 values x 16 bytes = 22.9 MiB, within 64 MiB;
+  // the page: 100,000 x 18 coordinates x 49 bytes (view.hpp) = 84.1 MiB, past it.
+  write_amc("long.amc", 100000);
+  const std::string view = quote(POSEGEO_CLI) + " view motion --asf " + asf + " " + quote(p("long.amc")) +
+                           " --max-memory 64M --out " + quote(p("m.html"));
+  auto r = posegeo::test::run_measured(view);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.err, "posegeo: " + p("long.amc") +
+                       ": the page of 100000 frames needs 84.1 MiB, more than posegeo's memory limit of 64 MiB (3/4 of "
+                       "the available memory by default; raise it with --max-memory SIZE or POSEGEO_MAX_MEMORY=SIZE, "
+                       "e.g. 64G) or keep fewer frames with --stride K\n");
+  EXPECT_EQ(names(), (std::vector<std::string>{"long.amc"}));  // no page, no temporary
+  EXPECT_GT(r.peak_kib, 0);
+  EXPECT_LE(r.peak_kib, 64 * 1024 + slack_kib(d / "long.amc"));
+  // Every other frame: 42 MiB, written, and the process stays within the limit while it writes.
+  r = posegeo::test::run_measured(view + " --stride 2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["frames"], 50000);
+  EXPECT_EQ(names(), (std::vector<std::string>{"long.amc", "m.html"}));
+  EXPECT_LE(r.peak_kib, 64 * 1024 + slack_kib(d / "long.amc"));
+  const auto data = page_data(d / "m.html");
+  ASSERT_TRUE(data.is_object());
+  EXPECT_EQ(data["actors"][0]["frames"], 50000);
+  EXPECT_EQ(data["actors"][0]["positions"].size(), 50000u * 18);
+}
+
+TEST_F(CliHardening, ViewEmbeddingCountsTheMatrixThatMatrixRefuses) {
+  write_amc("m.amc", 400);
+  auto r = cli(matrix(p("m.amc"), "--max-memory 1M --out " + quote(p("D.npy"))));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("the 400 x 400 matrix needs 1.22 MiB, more than posegeo's memory limit of 1 MiB"),
+            std::string::npos)
+      << r.err;
+  // 3 x 8 x 400^2 (the matrix and MDS's two copies) + 400 x 18 x 49 (the poses) = 4,192,800 bytes.
+  const std::string view = "view embedding --asf " + asf + " " + quote(p("m.amc")) + " --metric angle --stride 1 ";
+  r = cli(view + "--max-memory 1M --out " + quote(p("e.html")));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.err.rfind("posegeo: " + p("m.amc") +
+                            ": the embedding of 400 frames (a 400 x 400 matrix and its MDS) needs 4 MiB, more than "
+                            "posegeo's memory limit of 1 MiB",
+                        0),
+            0u)
+      << r.err;
+  EXPECT_NE(r.err.find("or keep fewer frames with --fps F or --stride K"), std::string::npos) << r.err;
+  EXPECT_EQ(names(), (std::vector<std::string>{"m.amc"}));
+  r = cli(view + "--max-memory 4200000 --json --out " + quote(p("e.html")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["points"], 400);
+}
+
+TEST_F(CliHardening, AViewStridePastTheEndKeepsTheFirstFrame) {
+  write_amc("m.amc", 20);
+  auto fk = cli("fk --asf " + asf + " " + quote(p("m.amc")) + " --frames 0 --global --json");
+  ASSERT_EQ(fk.exit_code, 0) << fk.err;
+  const auto fk_json = nlohmann::json::parse(fk.out);
+  std::vector<double> first;
+  for (const auto& joint : fk_json["frames"][0]["positions"])
+    for (const auto& x : joint) first.push_back(x.get<double>());
+  ASSERT_EQ(first.size(), 18u);
+  for (const std::string stride : {"2147483647", "9223372036854775807"}) {
+    auto r = cli("view motion --asf " + asf + " " + quote(p("m.amc")) + " --stride " + stride + " --json --out " +
+                 quote(p("m.html")));
+    ASSERT_EQ(r.exit_code, 0) << stride << "\n" << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["frames"], 1) << stride;
+    const auto data = page_data(d / "m.html");
+    ASSERT_TRUE(data.is_object());
+    EXPECT_EQ(data["actors"][0]["frames"], 1) << stride;
+    ASSERT_EQ(data["actors"][0]["positions"].size(), 18u) << stride;
+    for (std::size_t i = 0; i < 18; ++i)
+      EXPECT_NEAR(data["actors"][0]["positions"][i].get<double>(), first[i], 1e-6) << stride << " coordinate " << i;
+  }
+}
+
 // A BVH chain of `joints` joints with 3 rotations each (3·joints dofs, plus the
 // root's position and an End Site), two frames: all angles 0, then all 1 degree.
 std::string bvh_chain(int joints) {

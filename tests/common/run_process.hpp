@@ -1,6 +1,8 @@
 #pragma once
 // Runs a shell command for a test and captures its exit code, stdout and stderr.
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -39,6 +41,36 @@ inline ProcessResult run(const std::string& command) {
   int status = std::system(full.c_str());
   ProcessResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
+}
+
+// run(), and the peak resident memory of the command (ru_maxrss of the shell wait4() reaps,
+// which includes the children it waited for), for limit tests.
+struct MeasuredResult : ProcessResult {
+  long peak_kib = -1;
+};
+inline MeasuredResult run_measured(const std::string& command) {
+  static int counter = 0;
+  auto dir = std::filesystem::temp_directory_path();
+  std::string tag = std::to_string(::getpid()) + "_m" + std::to_string(counter++);
+  auto out = dir / ("posegeo_test_out_" + tag), err = dir / ("posegeo_test_err_" + tag);
+  const std::string full = command + " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
+  MeasuredResult r;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", full.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  struct rusage ru {};
+  if (pid > 0 && ::wait4(pid, &status, 0, &ru) == pid) {
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.peak_kib = ru.ru_maxrss;
+  }
   r.out = slurp(out);
   r.err = slurp(err);
   std::filesystem::remove(out);
