@@ -168,6 +168,9 @@ def main():
 
     # ---- one headless Chromium for every page
     jobs = {"motion": (W("motion.html"), 5), "motion_last": (W("motion.html"), 10**6), "bvh": (W("bvh.html"), 1),
+            # Clamped without 32-bit wrap (k | 0 made 2^31 frame 0); negative or non-numeric: frame 0.
+            "motion_2p31": (W("motion.html"), 2**31), "motion_negative": (W("motion.html"), -5),
+            "motion_text": (W("motion.html"), "abc"),
             "between": (W("between.html"), 4), "embedding": (W("embedding.html"), 7),
             "embedding_run": (W("embedding.html"), 60), "nn": (W("nn.html"), 1)}
     shots = {"motion": (W("motion.html"), 40), "between": (W("between.html"), 5),
@@ -208,6 +211,15 @@ def main():
         close(s["positions"], pos[0], "last frame vs fk --global")
         _, pos = fk("--asf", asf, walk, "--frames", str(n[1] - 1), "--global")
         close(s["actors"][1]["positions"], pos[0], "the longer motion's last frame vs fk --global")
+    s = states["motion_2p31"]
+    if s:
+        check(s["frame"] == s["frameCount"] - 1, f"#frame=2147483648 shows frame {s['frame']}, not the last")
+    _, pos = fk("--asf", asf, run_, "--frames", "0", "--global")
+    for key in ("motion_negative", "motion_text"):
+        s = states[key]
+        if s:
+            check(s["frame"] == 0, f"{key}: shows frame {s['frame']}, not 0")
+            close(s["positions"], pos[0], f"{key}: frame 0 vs fk --global")
     s = states["bvh"]
     if s:
         names, pos = fk(mini_bvh, "--frames", "1", "--global")

@@ -41,9 +41,13 @@ const info = el('span', { class: 'info' }, top);
 const main = el('div', { id: 'main' }, app);
 const bar = el('div', { id: 'bar' }, app);
 
+// #frame=K as a number (null without the key); set() clamps it, so a negative or non-numeric K
+// shows frame 0 and one past the end (2147483648, 1e999) the last frame.
 function hashFrame() {
-  const m = /(?:^#|[#&])frame=(\d+)/.exec(window.location.hash);
-  return m ? Number(m[1]) : null;
+  const m = /(?:^#|[#&])frame=([^&]*)/.exec(window.location.hash);
+  if (!m) return null;
+  const k = Number(m[1]);
+  return Number.isNaN(k) ? 0 : k;
 }
 
 function writeState(state) {
@@ -61,7 +65,9 @@ function timeline(count, fps, show, { unit = 'frame', loop = true, time = true }
   const label = el('span', { class: 'mono' }, bar);
   let frame = 0, playing = false, last = 0, clock = 0;
   const set = (k) => {
-    frame = Math.min(Math.max(0, k | 0), count - 1);
+    // Clamped as a double: k | 0 wraps at 2^31 (2147483648 became frame 0); NaN is frame 0.
+    const f = Math.floor(Number(k));
+    frame = Number.isNaN(f) ? 0 : Math.min(Math.max(0, f), count - 1);
     slider.value = frame;
     label.textContent = `${unit} ${frame} / ${count - 1}` + (time ? `   t = ${(frame / fps).toFixed(3)} s` : '');
     show(frame);
