@@ -11,6 +11,7 @@
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/bvh.hpp"
 #include "posegeo/io/npy.hpp"
+#include "posegeo/io/output_files.hpp"
 
 namespace posegeo::python {
 
@@ -42,6 +43,12 @@ std::shared_ptr<Motion> make_motion(const CArray& theta, std::optional<CArray> r
   m->frame_numbers.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) m->frame_numbers[i] = i + 1;
   return m;
+}
+
+// The CLI's rule for every file Python writes (docs/limits.md, "Outputs"): never over one of its
+// inputs (the skeleton's and the motion's files, by identity); ValueError before any work.
+void check_written(const std::string& path, const std::vector<std::string>& inputs) {
+  check_outputs({path}, inputs);
 }
 
 void check_motion_fits(const Motion& motion, const Skeleton& s) {
@@ -192,6 +199,7 @@ Raises FormatError when the bones or dof layouts do not match.)doc");
       [](const Path& path, const Skeleton& s, const Motion& motion) {
         check_motion_fits(motion, s);
         std::string p = path.string();
+        check_written(p, {s.source, motion.source});
         py::gil_scoped_release release;
         write_amc(p, motion, s);
       },
@@ -199,7 +207,8 @@ Raises FormatError when the bones or dof layouts do not match.)doc");
       R"doc(write_amc(path, skeleton, motion)
 
 Writes an AMC file (``:FULLY-SPECIFIED``, ``:DEGREES``, frames numbered from 1),
-whole or not at all; a ``.gz`` path is gzipped. `motion` is a Motion or an array
+whole or not at all, never over the skeleton's or the motion's own file (ValueError,
+the CLI's output rules); a ``.gz`` path is gzipped. `motion` is a Motion or an array
 of poses θ (frames × dofs, radians), such as a geodesic curve: the root is then
 at the origin with identity orientation.)doc");
   m.def(
@@ -207,6 +216,7 @@ at the origin with identity orientation.)doc");
       [](const Path& path, const Skeleton& s, const CArray& theta) {
         auto motion = make_motion(theta, std::nullopt, 120.0, path.string(), s.dofs);
         std::string p = path.string();
+        check_written(p, {s.source});
         py::gil_scoped_release release;
         write_amc(p, *motion, s);
       },
@@ -330,13 +340,15 @@ the ASF joint positions of F(θ).)doc");
       [](const Path& path, const Skeleton& s, const Motion& motion) {
         check_motion_fits(motion, s);
         std::string p = path.string();
+        check_written(p, {s.source, motion.source});
         py::gil_scoped_release release;
         write_bvh(p, make_bvh(motion, s));
       },
       py::arg("path"), py::arg("skeleton"), py::arg("motion"),
       R"doc(write_bvh(path, skeleton, motion) / write_bvh(path, bvh)
 
-Writes a BVH file whole or not at all: `motion` (a Motion, or poses θ as an
+Writes a BVH file whole or not at all, never over the file the skeleton, the motion or
+the BvhMotion was read from (ValueError, the CLI's output rules): `motion` (a Motion, or poses θ as an
 array frames × dofs such as a geodesic curve) converted on `skeleton` (see
 :func:`to_bvh`), or a BvhMotion as it is.)doc");
   m.def(
@@ -344,6 +356,7 @@ array frames × dofs such as a geodesic curve) converted on `skeleton` (see
       [](const Path& path, const Skeleton& s, const CArray& theta) {
         auto motion = make_motion(theta, std::nullopt, 120.0, path.string(), s.dofs);
         std::string p = path.string();
+        check_written(p, {s.source});
         py::gil_scoped_release release;
         write_bvh(p, make_bvh(*motion, s));
       },
@@ -352,6 +365,7 @@ array frames × dofs such as a geodesic curve) converted on `skeleton` (see
       "write_bvh",
       [](const Path& path, const BvhMotion& bvh) {
         std::string p = path.string();
+        check_written(p, {bvh.source});
         py::gil_scoped_release release;
         write_bvh(p, bvh);
       },

@@ -227,3 +227,28 @@ def test_cmu_load(run16, data_dir):
     # Same trial, retargeted onto its own skeleton: unchanged.
     r = posegeo.retarget(run16.motion, s, s)
     np.testing.assert_array_equal(r.theta, run16.motion.theta)
+
+
+def test_writers_never_replace_their_inputs(two_bone, two_bone_path, tmp_path, rng):
+    """The CLI's output rules (docs/limits.md, "Outputs"): no write over the skeleton's, the
+    motion's or the BvhMotion's own file (compared by identity: a symlink counts)."""
+    curve = rng.uniform(-1.5, 1.5, (3, two_bone.dofs))
+    posegeo.write_amc(tmp_path / "m.amc", two_bone, curve)
+    m = posegeo.load_amc(tmp_path / "m.amc", two_bone)
+    before = (tmp_path / "m.amc").read_bytes()
+    (tmp_path / "link.amc").symlink_to(tmp_path / "m.amc")
+    for out in ("m.amc", "link.amc"):
+        with pytest.raises(ValueError, match="is the input"):
+            posegeo.write_amc(tmp_path / out, two_bone, m)
+    assert (tmp_path / "m.amc").read_bytes() == before
+    asf_before = pathlib.Path(two_bone_path).read_bytes()
+    with pytest.raises(ValueError, match="is the input"):
+        posegeo.write_amc(two_bone_path, two_bone, curve)
+    with pytest.raises(ValueError, match="is the input"):
+        posegeo.write_bvh(two_bone_path, two_bone, m)
+    assert pathlib.Path(two_bone_path).read_bytes() == asf_before
+    posegeo.write_bvh(tmp_path / "c.bvh", two_bone, curve)
+    b = posegeo.load_bvh(tmp_path / "c.bvh")
+    with pytest.raises(ValueError, match="is the input"):
+        posegeo.write_bvh(tmp_path / "c.bvh", b)
+    assert not list(tmp_path.glob("*.tmp*"))
