@@ -48,7 +48,8 @@ struct Bone {
   Eigen::Vector3d direction{0, 0, 0};  // rest direction, global frame, as written (not renormalised)
   double length = 0;                 // ASF length unit; BVH: |offset| (the segment length of `spheres`)
   // Fixed placement in the parent's own axes (R_parent·C_parent), applied before
-  // this bone's rotation: BVH OFFSET (plus constant position channels); ASF: 0.
+  // this bone's rotation: BVH OFFSET, or the position channels' (constant) values in
+  // its place on the axes that have one (Blender's reading); ASF: 0.
   Eigen::Vector3d offset{0, 0, 0};
   Eigen::Vector3d axis_angles{0, 0, 0};  // the `axis` line, radians, in axis_order's letters
   std::vector<Axis> axis_order{Axis::X, Axis::Y, Axis::Z};
@@ -66,16 +67,30 @@ struct Bone {
   int dof_offset = 0;                // index of this bone's first dof in θ
 };
 
+// BVH models: a joint above the root (conventions.md, "BVH as a kinematic model"):
+// constant channels, so part of the frame the root moves in, not a point of F. Kept
+// as in the file so that a written BVH keeps the hierarchy.
+struct BvhFrameJoint {
+  std::string name;
+  Eigen::Vector3d offset{0, 0, 0};  // OFFSET as written
+  std::vector<int> channels;        // CHANNELS as in the file (0-5 = X/Y/Z position, X/Y/Z rotation)
+  std::vector<double> values;       // their constant values (the first frame's)
+};
+
 struct Root {
-  std::string name = "root";  // joint 0's name (BVH: the ROOT's)
+  std::string name = "root";  // joint 0's name (BVH: the root joint's, below any frame joints)
   // Channel order of AMC root lines: indices into {TX,TY,TZ,RX,RY,RZ} = 0..5.
   std::vector<int> order{0, 1, 2, 3, 4, 5};
   std::vector<Axis> axis_order{Axis::X, Axis::Y, Axis::Z};
   Eigen::Vector3d position{0, 0, 0};
   Eigen::Vector3d orientation{0, 0, 0};  // radians
   DofProduct product = DofProduct::FirstAppliedFirst;  // of the rotation channels in `order`
-  Eigen::Vector3d offset{0, 0, 0};  // added to the translation channels (BVH root OFFSET)
+  // Added to the translation channels. BVH: the root's OFFSET on the axes without a
+  // position channel (the channels replace it, Blender's reading), moved by the frame joints.
+  Eigen::Vector3d offset{0, 0, 0};
   std::vector<int> bvh_channels;    // BVH models: the root's CHANNELS as in the file
+  Eigen::Vector3d bvh_offset{0, 0, 0};     // BVH models: the root's OFFSET as written
+  std::vector<BvhFrameJoint> bvh_frame;    // BVH models: the joints above the root, top first
   Eigen::Matrix3d C = Eigen::Matrix3d::Identity();  // derived by finalize()
 };
 

@@ -338,7 +338,7 @@ Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> BvhMotion::positions(i
       const int col = jt.channel_offset + static_cast<int>(k);
       const double v = col < values.cols() ? row[col] : 0.0;
       const int c = static_cast<int>(jt.channels[k]);
-      if (c < 3) lt[c] += v;
+      if (c < 3) lt[c] = v;  // Blender's reading: in place of OFFSET (three.js adds it)
       else lr = lr * axis_rotation(static_cast<Axis>(c - 3), v * kDegToRad);  // listed order, left to right
     }
     // File order puts parents first; a bad parent index is treated as the root.

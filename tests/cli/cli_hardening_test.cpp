@@ -195,7 +195,9 @@ TEST_F(CliHardening, TheMemoryLimitIsNamedWithHowToRaiseIt) {
 }
 
 // A BVH chain of `joints` joints with 3 rotations each (3·joints dofs, plus the
-// root's position and an End Site), two frames: all angles 0, then all 1 degree.
+// root's position and an End Site), two frames: all angles 0, then all 1 degree. The
+// root moves (z 0, then 1), so it is the root by conventions.md's rule (a still top
+// joint would be the frame of its one child instead).
 std::string bvh_chain(int joints) {
   std::string t = "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n";
   for (int i = 0; i < joints; ++i)
@@ -204,7 +206,7 @@ std::string bvh_chain(int joints) {
   for (int i = 0; i <= joints; ++i) t += "}\n";
   t += "MOTION\nFrames: 2\nFrame Time: 0.01\n";
   for (int f = 0; f < 2; ++f) {
-    t += "0 0 0";
+    t += f == 0 ? "0 0 0" : "0 0 1";
     for (int k = 0; k < 3 * joints; ++k) t += f == 0 ? " 0" : " 1";
     t += "\n";
   }

@@ -39,13 +39,14 @@ TEST(Bvh, MiniStructure) {
 TEST(Bvh, MiniPositionsByHand) {
   const BvhMotion b = read_bvh(kData + "/mini.bvh");
   auto p = b.positions(0);
-  const double rest[5][3] = {{0, 0, 0}, {0, 1, 0}, {0, 3, 0}, {1, 0, 0}, {1, -3, 0}};
+  // The leg's Xposition channel is its x in place of OFFSET's 1 (Blender's reading).
+  const double rest[5][3] = {{0, 0, 0}, {0, 1, 0}, {0, 3, 0}, {0, 0, 0}, {0, -3, 0}};
   for (int j = 0; j < 5; ++j)
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(p(j, k), rest[j][k], 1e-15);
   // Frame 2: root at (10,20,30) turned 90° about z; spine another 90° about z;
-  // leg moved 0.5 along its x and turned 90° about z.
+  // leg at 0.5 along the root's x (turned to +y) and turned 90° about z.
   p = b.positions(1);
-  const double moved[5][3] = {{10, 20, 30}, {9, 20, 30}, {9, 18, 30}, {10, 21.5, 30}, {10, 24.5, 30}};
+  const double moved[5][3] = {{10, 20, 30}, {9, 20, 30}, {9, 18, 30}, {10, 20.5, 30}, {10, 23.5, 30}};
   for (int j = 0; j < 5; ++j)
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(p(j, k), moved[j][k], 1e-13) << j << "," << k;
   EXPECT_THROW(b.positions(2), std::out_of_range);

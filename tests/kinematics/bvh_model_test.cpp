@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 std::vector<std::string> real_files() {
   std::vector<std::string> files;
   for (const char* f : {"threejs_pirouette.bvh", "mixamo_freebvh.bvh", "mocapbank_walk.bvh",
-                        "pymo_meredith_walk.bvh", "six_channel_constant.bvh"})
+                        "pymo_meredith_walk.bvh", "six_channel_constant.bvh", "bandai_namco_bow_active.bvh"})
     files.push_back((fs::path(POSEGEO_TEST_DATA) / "bvh" / f).string());
   return files;
 }
@@ -37,10 +37,16 @@ TEST(BvhModel, GlobalFkIsTheFilesOwnJointPositions) {
     const BvhMotion bvh = read_bvh(path);
     const Skeleton s = bvh_skeleton(bvh);
     const Motion m = bvh_motion(bvh, s);
-    ASSERT_EQ(s.joints(), bvh.num_joints()) << path;
-    ASSERT_EQ(s.dofs, bvh.rotation_dofs()) << path;
+    // The model's joints are the file's from the root on (the frame joints above it are no points).
+    const int r = bvh_root_joint(bvh);
+    ASSERT_EQ(s.joints(), bvh.num_joints() - r) << path;
+    int frame_dofs = 0;
+    for (int j = 1; j <= r; ++j)
+      for (BvhChannel c : bvh.joints[j].channels) frame_dofs += static_cast<int>(c) >= 3;
+    ASSERT_EQ(s.dofs, bvh.rotation_dofs() - frame_dofs) << path;
     for (int f = 0; f < bvh.frames(); f += std::max(1, bvh.frames() / 7)) {
-      const auto P = bvh.positions(f);
+      const auto all = bvh.positions(f);
+      const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> P = all.bottomRows(all.rows() - r);
       const Eigen::VectorXd F =
           forward_kinematics_global(s, m.theta.row(f).transpose(), m.root.row(f).transpose());
       const Eigen::Map<const Eigen::VectorXd> ref(P.data(), P.size());
@@ -135,25 +141,112 @@ TEST(BvhModel, BoneDirectionsAreTheSegmentsFromTheParentJoint) {
   }
 }
 
-TEST(BvhModel, ConstantPositionChannelsJoinTheOffsetAndVaryingOnesAreRefused) {
-  const BvhMotion c = read_bvh((fs::path(POSEGEO_TEST_DATA) / "bvh" / "six_channel_constant.bvh").string());
+std::string data(const char* name) { return (fs::path(POSEGEO_TEST_DATA) / "bvh" / name).string(); }
+
+TEST(BvhModel, ConstantPositionChannelsReplaceTheOffsetAndVaryingOnesAreRefused) {
+  // Blender's reading: a position channel's (constant) value in place of OFFSET on its axis.
+  const BvhMotion c = read_bvh(data("six_channel_constant.bvh"));
   const Skeleton s = bvh_skeleton(c);
+  int replaced = 0;
   for (std::size_t j = 1; j < c.joints.size(); ++j) {
-    Eigen::Vector3d extra = Eigen::Vector3d::Zero();
+    Eigen::Vector3d want = c.joints[j].offset;
     for (std::size_t k = 0; k < c.joints[j].channels.size(); ++k) {
       const int ch = static_cast<int>(c.joints[j].channels[k]);
-      if (ch < 3) extra[ch] = c.values(0, c.joints[j].channel_offset + static_cast<Eigen::Index>(k));
+      if (ch < 3) {
+        want[ch] = c.values(0, c.joints[j].channel_offset + static_cast<Eigen::Index>(k));
+        ++replaced;
+      }
     }
-    EXPECT_EQ((s.bones[j - 1].offset - (c.joints[j].offset + extra)).norm(), 0.0) << c.joints[j].name;
+    EXPECT_EQ((s.bones[j - 1].offset - want).norm(), 0.0) << c.joints[j].name;
+    EXPECT_EQ(s.bones[j - 1].length, want.norm()) << c.joints[j].name;
   }
-  const BvhMotion v = read_bvh((fs::path(POSEGEO_TEST_DATA) / "bvh" / "six_channel_varying.bvh").string());
+  EXPECT_EQ(replaced, 6);  // LeftElbow's and RightKnee's three each
+  const BvhMotion v = read_bvh(data("six_channel_varying.bvh"));
   try {
     bvh_skeleton(v);
     FAIL() << "a varying non-root position channel was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("RightKnee"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("Yposition"), std::string::npos) << e.what();
+    const std::string what = e.what();
+    EXPECT_NE(what.find("RightKnee"), std::string::npos) << what;
+    EXPECT_NE(what.find("Yposition"), std::string::npos) << what;
+    EXPECT_NE(what.find("--position-channels ignore"), std::string::npos) << what;
     EXPECT_GT(e.line(), 0);
+  }
+  // Ignored: rotations only, RightKnee placed by its first frame's channels.
+  const Skeleton ig = bvh_skeleton(v, {.ignore_positions = true});
+  const int knee = ig.find_bone("RightKnee");
+  ASSERT_GE(knee, 0);
+  const BvhJoint& kj = v.joints[knee + 1];
+  ASSERT_EQ(kj.name, "RightKnee");
+  for (int a = 0; a < 3; ++a)  // its position channels are the last three (make_six_channel.py)
+    EXPECT_EQ(ig.bones[knee].offset[a], v.values(0, kj.channel_offset + 3 + a));
+  EXPECT_EQ(ig.dofs, s.dofs);
+}
+
+TEST(BvhModel, StaticTopJointIsTheFrameAndNoiseIsPlacement) {
+  // Bandai-Namco: joint_Root holds still above a moving Hips; every joint has six
+  // channels, the non-root ones repeating OFFSET with ~1e-12 of noise.
+  const BvhMotion b = read_bvh(data("bandai_namco_bow_active.bvh"));
+  EXPECT_EQ(bvh_root_joint(b), 1);
+  const Skeleton s = bvh_skeleton(b);
+  EXPECT_EQ(s.root.name, "Hips");
+  ASSERT_EQ(s.root.bvh_frame.size(), 1u);
+  EXPECT_EQ(s.root.bvh_frame[0].name, "joint_Root");
+  EXPECT_EQ(s.joints(), b.num_joints() - 1);
+  EXPECT_EQ(s.dofs, 3 * (b.num_joints() - 2 - 5));  // all but joint_Root, Hips and the 5 End Sites
+  // Bones as long as their OFFSETs: the channels repeat them (to ~1e-5, lengths to ~1e-11).
+  for (std::size_t j = 2; j < b.joints.size(); ++j) {
+    const Bone& bone = s.bones[j - 2];
+    ASSERT_EQ(bone.name, b.joints[j].name);
+    EXPECT_NEAR(bone.length, b.joints[j].offset.norm(), 1e-9 * std::max(1.0, bone.length)) << bone.name;
+  }
+  // The first frame's extent: the height the tolerance is relative to.
+  const auto P = b.positions(0);
+  double h = 0;
+  for (int a = 0; a < 3; ++a) h = std::max(h, P.col(a).maxCoeff() - P.col(a).minCoeff());
+  EXPECT_EQ(bvh_height(b), h);
+  EXPECT_GT(h, 100.0);
+  // With no tolerance the noise is motion: exit 3 naming the joint and the way past it.
+  try {
+    bvh_skeleton(b, {.position_tolerance = 0});
+    FAIL() << "1e-12 of noise passed a tolerance of 0";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--position-channels ignore"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BvhModel, RootRuleByHand) {
+  // top holds still; hips moves: hips is the root, top the frame (its translation (7, 0, 0)
+  // and hips' channels in place of its OFFSET).
+  const std::string two =
+      "HIERARCHY\nROOT top\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zrotation\n"
+      "JOINT hips\n{\nOFFSET 0 5 0\nCHANNELS 4 Xposition Yposition Zposition Zrotation\n"
+      "End Site\n{\nOFFSET 0 1 0\n}\n}\n}\nMOTION\nFrames: 2\nFrame Time: 0.1\n"
+      "7 0 0 0 2 0 0\n7 0 0 1 2 0 90\n";
+  const BvhMotion b = parse_bvh(two, "two.bvh");
+  const Skeleton s = bvh_skeleton(b);
+  EXPECT_EQ(s.root.name, "hips");
+  EXPECT_EQ(s.joints(), 2);
+  EXPECT_EQ(s.dofs, 0);
+  EXPECT_EQ(s.root.offset, Eigen::Vector3d(7, 0, 0));
+  const Motion m = bvh_motion(b, s);
+  const Eigen::VectorXd G = forward_kinematics_global(s, m.theta.row(1).transpose(), m.root.row(1).transpose());
+  EXPECT_LT((G - (Eigen::VectorXd(6) << 8, 2, 0, 7, 2, 0).finished()).cwiseAbs().maxCoeff(), 1e-15);
+  // One frame: nothing moves, the top joint is the root.
+  const BvhMotion one = parse_bvh(two.substr(0, two.find("Frames:")) + "Frames: 1\nFrame Time: 0.1\n7 0 0 0 2 0 0\n",
+                                  "one.bvh");
+  EXPECT_EQ(bvh_root_joint(one), 0);
+  EXPECT_EQ(bvh_skeleton(one).root.name, "top");
+  // A frame joint turned by a constant rotation: refused, naming it (not silently unturned).
+  std::string turned = two;
+  const std::string still = "7 0 0 0 2 0 0\n7 0 0 1 2 0 90";
+  turned.replace(turned.find(still), still.size(), "7 0 30 0 2 0 0\n7 0 30 1 2 0 90");
+  try {
+    bvh_skeleton(parse_bvh(turned, "turned.bvh"));
+    FAIL() << "a turned frame joint was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'top'"), std::string::npos) << e.what();
+    EXPECT_EQ(e.line(), 3);
   }
 }
 
@@ -173,6 +266,20 @@ TEST(BvhModel, WrittenBackKeepsTheRigAndThePositions) {
     for (int f = 0; f < bvh.frames(); f += std::max(1, bvh.frames() / 5)) {
       const auto P = bvh.positions(f), Q = again.positions(f);
       EXPECT_LT((P - Q).cwiseAbs().maxCoeff(), 1e-9 * std::max(1.0, P.cwiseAbs().maxCoeff())) << path;
+    }
+    // And it reads back as the same model: the same root, frame joints and placements.
+    const Skeleton t = bvh_skeleton(again);
+    EXPECT_EQ(t.root.name, s.root.name) << path;
+    ASSERT_EQ(t.root.bvh_frame.size(), s.root.bvh_frame.size()) << path;
+    for (std::size_t k = 0; k < s.root.bvh_frame.size(); ++k) {
+      EXPECT_EQ(t.root.bvh_frame[k].name, s.root.bvh_frame[k].name);
+      EXPECT_EQ(t.root.bvh_frame[k].values, s.root.bvh_frame[k].values);
+    }
+    EXPECT_EQ(t.root.offset, s.root.offset) << path;
+    ASSERT_EQ(t.num_bones(), s.num_bones()) << path;
+    for (int i = 0; i < s.num_bones(); ++i) {
+      EXPECT_EQ(t.bones[i].offset, s.bones[i].offset) << path << " " << s.bones[i].name;
+      EXPECT_EQ(t.bones[i].parent, s.bones[i].parent);
     }
   }
 }

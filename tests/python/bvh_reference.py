@@ -3,18 +3,25 @@
 It reads a BVH file and gives the positions of every joint and End Site, per
 frame, in file order, by ../shared/docs/conventions.md:
 
-    local  = T(OFFSET) · T(position channels) · R(ch1) · R(ch2) · R(ch3)   (rotations in listed order)
+    local  = T(t) · R(ch1) · R(ch2) · R(ch3)   (rotations in listed order)
     global = parent · local
 
-* global positions: the file's own root translation and orientation;
-* pose-only positions ("BVH as a kinematic model"): the root's translation is 0 and
-  its rotation the identity, so the root joint is at the origin (its OFFSET and its
-  position channels are dropped) and every other joint is where the root's frame
-  puts it.
+where t is the joint's OFFSET with its position channels in place of OFFSET's
+components on their axes (Blender's reading; three.js would add them instead).
 
-Non-root position channels are evaluated frame by frame as the formula says; the
-function `varying_position_channels` lists those that vary over the frames (the
-kinematic model refuses those).
+* the root (`root_joint`) is the topmost joint with a channel that changes between
+  frames (if none changes, the top joint); the joints above it hold still and are
+  the frame it moves in, not points of the model (`model_joints` leaves them out);
+* global positions: the file's own chain, frame joints and root channels included;
+* pose-only positions ("BVH as a kinematic model"): the root's translation is 0 and
+  its rotation the identity, so the root joint is at the origin and every joint
+  below it is where the root's frame puts it (the frame joints are NaN).
+
+Position channels below the root are evaluated frame by frame as the formula says;
+`varying_position_channels` lists those that move more than the tolerance times the
+skeleton's height (`height`, the largest side of the first frame's bounding box),
+which the kinematic model refuses; `ignore_positions=True` evaluates them at their
+first frame's value instead (--position-channels ignore).
 
 Run as a script it prints one frame:  bvh_reference.py FILE.bvh [FRAME] [--global]
 """
@@ -116,40 +123,87 @@ def rotation(axis: str, degrees: float) -> np.ndarray:
     return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
 
 
-def positions(bvh: Bvh, frame: int, pose_only: bool = True) -> np.ndarray:
+def children(bvh: Bvh, k: int) -> list:
+    return [i for i, j in enumerate(bvh.joints) if j.parent == k]
+
+
+def root_joint(bvh: Bvh) -> int:
+    """The topmost joint with a channel that changes, down the one-child chain from the top."""
+    def moves(j):
+        cols = bvh.values[:, j.first : j.first + len(j.channels)]
+        return cols.size > 0 and bool(np.any(cols != cols[0]))
+
+    if not any(moves(j) for j in bvh.joints):
+        return 0
+    r = 0
+    while not moves(bvh.joints[r]):
+        kids = children(bvh, r)
+        if len(kids) != 1 or bvh.joints[kids[0]].end_site:
+            break
+        r = kids[0]
+    return r
+
+
+def model_joints(bvh: Bvh) -> list:
+    """Indices of the model's joints: the root and every joint below it, file order."""
+    r = root_joint(bvh)
+    keep, out = {r}, [r]
+    for i, j in enumerate(bvh.joints):
+        if j.parent in keep:
+            keep.add(i)
+            out.append(i)
+    return out
+
+
+def positions(bvh: Bvh, frame: int, pose_only: bool = True, ignore_positions: bool = False) -> np.ndarray:
     """(joints, 3): every joint and End Site of one frame, file order."""
     row = bvh.values[frame]
+    first = bvh.values[0]
     n = len(bvh.joints)
+    r = root_joint(bvh)
+    below = set(model_joints(bvh)) - {r}
     R = [None] * n
-    p = np.zeros((n, 3))
+    p = np.full((n, 3), np.nan)
     for k, j in enumerate(bvh.joints):
         t = j.offset.astype(float).copy()
-        r = np.eye(3)
+        rot = np.eye(3)
         for c, name in enumerate(j.channels):
             v = row[j.first + c]
             if name.endswith("position"):
-                t["XYZ".index(name[0])] += v
+                t["XYZ".index(name[0])] = first[j.first + c] if ignore_positions and k in below else v
             else:
-                r = r @ rotation(name[0], v)
-        if j.parent < 0:
-            if pose_only:
-                t, r = np.zeros(3), np.eye(3)
-            R[k], p[k] = r, t
+                rot = rot @ rotation(name[0], v)
+        if k == r and pose_only:
+            R[k], p[k] = np.eye(3), np.zeros(3)
+        elif j.parent < 0:
+            R[k], p[k] = rot, t
         else:
-            R[k] = R[j.parent] @ r
+            R[k] = R[j.parent] @ rot
             p[k] = p[j.parent] + R[j.parent] @ t
     return p
 
 
-def varying_position_channels(bvh: Bvh) -> list:
-    """(joint name, channel name) of every non-root position channel that is not constant."""
+def height(bvh: Bvh) -> float:
+    """The largest side of the box around the first frame's global joint positions."""
+    if bvh.frames == 0:
+        return 0.0
+    P = positions(bvh, 0, pose_only=False)
+    return float((P.max(axis=0) - P.min(axis=0)).max())
+
+
+def varying_position_channels(bvh: Bvh, tolerance: float = 1e-9) -> list:
+    """(joint name, channel name) of every position channel below the root that moves more
+    than tolerance × height from its first frame's value."""
     out = []
-    for j in bvh.joints:
-        if j.parent < 0:
+    r = root_joint(bvh)
+    limit = tolerance * height(bvh)
+    for k in model_joints(bvh):
+        if k == r:
             continue
+        j = bvh.joints[k]
         for c, name in enumerate(j.channels):
             col = bvh.values[:, j.first + c]
-            if name.endswith("position") and col.size and np.any(col != col[0]):
+            if name.endswith("position") and col.size and np.abs(col - col[0]).max() > limit:
                 out.append((j.name, name))
     return out
 
@@ -159,5 +213,5 @@ if __name__ == "__main__":
     b = parse(args[0])
     f = int(args[1]) if len(args) > 1 else 0
     P = positions(b, f, pose_only="--global" not in sys.argv)
-    for j, x in zip(b.joints, P):
+    for j, x in zip([b.joints[k] for k in model_joints(b)], P[model_joints(b)]):
         print(f"{j.name:24s} {x[0]: .9f} {x[1]: .9f} {x[2]: .9f}")

@@ -39,25 +39,50 @@ struct BvhMotion {
   // `values` for `frames` frames: what a writer does once the joints are set.
   void lay_out_channels(int frames);
   // Global positions of every joint (End Sites included) of one frame: joints × 3.
+  // A joint's position channels are its local translation in place of OFFSET on
+  // their axes (Blender's reading; three.js adds them to OFFSET).
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> positions(int frame) const;
 };
 
 BvhMotion read_bvh(const std::string& path);
 BvhMotion parse_bvh(std::string_view text, const std::string& name);
 
+// How a BVH's position channels are read (conventions.md, "BVH as a kinematic model").
+struct BvhReading {
+  // Below the root, position channels that stay within this many times the
+  // skeleton's height (bvh_height) of their first frame's value are placement.
+  double position_tolerance = 1e-9;
+  // --position-channels ignore: rotations only; every joint below the root is placed
+  // by its first frame's position channels, however they vary.
+  bool ignore_positions = false;
+};
+// The reading, in the words `info` prints.
+inline constexpr const char* kBvhPositionReading =
+    "local translation in place of OFFSET (Blender); three.js adds them to OFFSET";
+
+// The extent of the skeleton in the first frame: the largest side of the box around
+// every joint's global position (End Sites included); 0 without frames.
+double bvh_height(const BvhMotion& bvh);
+// The file index of the root: the topmost joint with a channel that changes between
+// frames, found down the chain of joints that have one child each; the top joint when
+// nothing changes. The joints above it are the frame it moves in.
+int bvh_root_joint(const BvhMotion& bvh);
+
 // BVH as a kinematic model (conventions.md, "BVH as a kinematic model"): the
-// root is the BVH ROOT, every other JOINT and End Site a bone in file order
-// (offset = OFFSET, no ASF direction), θ = the rotation channels of every
-// non-root joint in file order, in radians, composed as listed. Non-root
-// position channels that are constant over the frames join the OFFSET; ones
-// that vary are an InputError naming the joint and channel (the motion is not a
-// pose of a rigid skeleton).
-Skeleton bvh_skeleton(const BvhMotion& bvh);
+// root is bvh_root_joint (its channels the global pose; the joints above it, with
+// constant channels, kept in root.bvh_frame), every JOINT and End Site below it a
+// bone in file order (no ASF direction), θ = the rotation channels of every joint
+// below the root in file order, in radians, composed as listed. A joint's position
+// channels replace its OFFSET on their axes (Blender's reading): the first frame's
+// values, when they stay within `reading.position_tolerance` of the skeleton's
+// height; ones that vary more are an InputError naming the joint, the channel and
+// --position-channels ignore, unless `reading.ignore_positions`.
+Skeleton bvh_skeleton(const BvhMotion& bvh, const BvhReading& reading = {});
 // The motion on that model: θ (radians) and the root's channels (TX TY TZ RX RY RZ).
 Motion bvh_motion(const BvhMotion& bvh, const Skeleton& model);
 
-// BVH of a motion on any model: a BVH model keeps its hierarchy, OFFSETs and
-// channel order (the same rig re-imports in Blender or three.js); an ASF model
+// BVH of a motion on any model: a BVH model keeps its hierarchy (the frame joints
+// above the root included), OFFSETs and channel order (the same rig re-imports in Blender or three.js); an ASF model
 // goes through to_bvh.
 BvhMotion make_bvh(const Motion& motion, const Skeleton& model);
 

@@ -2,7 +2,8 @@
 
 six_channel_constant.bvh: LeftElbow gets position channels before its rotations, RightKnee
 after them, with values that are the same in every frame (a 6-channel export of a rigid
-skeleton: the values are part of the fixed placement, OFFSET + value).
+skeleton: the values are the fixed placement, in place of OFFSET on their axes, as Blender
+reads them).
 six_channel_varying.bvh: the same, but RightKnee's Yposition changes from frame to frame
 (not a rigid skeleton: posegeo must refuse it, naming RightKnee and Yposition).
 
