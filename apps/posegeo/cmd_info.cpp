@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "posegeo/error.hpp"
+#include "posegeo/io/bvh.hpp"
 
 namespace posegeo::cli {
 
@@ -27,6 +28,16 @@ void run_info(const InfoArgs& a) {
                      {"length_unit", model.length_unit},
                      {"format", model.format == ModelFormat::Bvh ? "bvh" : "asf"},
                      {"names", model.joint_names()}};
+  if (model.format == ModelFormat::Bvh) {
+    // The reading of position channels (conventions.md), which other readers differ on.
+    Json frame = Json::array();
+    for (const BvhFrameJoint& f : model.root.bvh_frame) frame.push_back(f.name);
+    out["bvh"] = {{"position_channels", kBvhPositionReading},
+                  {"position_tolerance", a.load.position_tolerance},
+                  {"ignore_position_channels", a.load.position_channels == "ignore"},
+                  {"root", model.root.name},
+                  {"frame_joints", frame}};
+  }
   if (!a.motion.empty()) {
     const Motion& m = loader.motion(a.motion);
     out["motion"] = {{"frames", m.frames()}, {"fps", m.fps}};
@@ -38,6 +49,17 @@ void run_info(const InfoArgs& a) {
   const Json& s = out["skeleton"];
   std::cout << "skeleton: " << s["joints"] << " joints, " << s["bones"] << " bones, " << s["dofs"]
             << " dofs (+" << s["root_dofs"] << " root), length unit " << s["length_unit"] << '\n';
+  if (out.contains("bvh")) {
+    const Json& b = out["bvh"];
+    std::cout << "BVH position channels: " << b["position_channels"].get<std::string>()
+              << (b["ignore_position_channels"].get<bool>() ? " (ignored: rotations only)" : "") << "; root "
+              << b["root"].get<std::string>();
+    if (!b["frame_joints"].empty()) {
+      std::cout << ", moving in the frame of";
+      for (const auto& f : b["frame_joints"]) std::cout << ' ' << f.get<std::string>();
+    }
+    std::cout << '\n';
+  }
   if (out.contains("motion"))
     std::cout << "motion: " << out["motion"]["frames"] << " frames at " << out["motion"]["fps"] << " Hz\n";
 }

@@ -19,6 +19,15 @@ namespace posegeo::cli {
 void add_load_options(CLI::App* cmd, LoadArgs& args, const std::string& asf_help) {
   cmd->add_option("--asf", args.asf, asf_help);
   cmd->add_option("--source-fps", args.source_fps, "Frame rate of AMC files (default 120; BVH has its own)");
+  cmd->add_option("--position-tolerance", args.position_tolerance,
+                  "BVH: position channels below the root that stay within REL x the skeleton's height "
+                  "(its first frame's extent) are placement, the first frame's values (default 1e-9)")
+      ->type_name("REL")
+      ->check(non_negative());
+  cmd->add_option("--position-channels", args.position_channels,
+                  "ignore: BVH rotations only, every joint below the root placed by its first frame's "
+                  "position channels even where they vary (their motion is dropped)")
+      ->check(CLI::IsMember({"ignore"}));
   cmd->add_option("--max-memory", args.max_memory,
                   "Memory posegeo may take for frames, matrices and geodesic solves, e.g. 64G "
                   "(default: $POSEGEO_MAX_MEMORY, else 3/4 of the available memory; docs/limits.md)");
@@ -29,6 +38,8 @@ MotionLoader make_loader(const LoadArgs& args) {
   LoadOptions o;
   o.reference = args.asf;
   o.source_fps = args.source_fps;
+  o.bvh.position_tolerance = args.position_tolerance;
+  o.bvh.ignore_positions = args.position_channels == "ignore";
   return MotionLoader(o);
 }
 

@@ -20,10 +20,13 @@ namespace posegeo::cli {
 
 using Json = nlohmann::ordered_json;
 
-// --asf and --source-fps: the reference model and the AMC frame rate.
+// --asf and --source-fps: the reference model and the AMC frame rate;
+// --position-tolerance and --position-channels: how BVH position channels are read.
 struct LoadArgs {
   std::string asf;
   std::optional<double> source_fps;
+  double position_tolerance = BvhReading{}.position_tolerance;
+  std::string position_channels;  // "" or "ignore"
   std::string max_memory;  // --max-memory SIZE (limits.hpp), applied by make_loader
 };
 void add_load_options(CLI::App* cmd, LoadArgs& args, const std::string& asf_help =

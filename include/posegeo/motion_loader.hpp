@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "posegeo/io/bvh.hpp"
 #include "posegeo/motion.hpp"
 #include "posegeo/skeleton.hpp"
 
@@ -23,8 +24,8 @@ bool is_asf_path(std::string_view path);  // .asf, .asf.gz
 // subjects/16/16.asf, or the only .asf in its folder); nullopt when there is none.
 std::optional<std::string> own_asf(const std::string& motion_path);
 
-// A model file: an ASF skeleton, or the hierarchy of a BVH.
-Skeleton read_model(const std::string& path);
+// A model file: an ASF skeleton, or the hierarchy of a BVH (read as `bvh` says).
+Skeleton read_model(const std::string& path, const BvhReading& bvh = {});
 
 struct LoadOptions {
   // The reference model (.asf or .bvh); empty: the first motion's own model.
@@ -32,6 +33,8 @@ struct LoadOptions {
   // Frame rate of AMC files, which carry none (default 120 Hz, the CMU rate). A
   // BVH has its own Frame Time: giving this for one is a usage error.
   std::optional<double> source_fps;
+  // How BVH position channels are read (--position-tolerance, --position-channels).
+  BvhReading bvh;
 };
 
 // Reads motions onto the reference model and keeps them; a motion whose own

@@ -3,6 +3,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <cmath>
 #include <filesystem>
 #include <optional>
 
@@ -34,6 +35,26 @@ FrameSelection selection_of(const py::object& frames, std::optional<double> fps,
   set_rate(sel, fps, stride);
   return sel;
 }
+
+// position_tolerance= and position_channels= (the CLI's --position-tolerance, --position-channels).
+BvhReading bvh_reading(double position_tolerance, const std::optional<std::string>& position_channels) {
+  BvhReading r;
+  if (!(std::isfinite(position_tolerance) && position_tolerance >= 0))
+    value_error("position_tolerance: expected a finite number >= 0");
+  r.position_tolerance = position_tolerance;
+  if (position_channels && *position_channels != "ignore")
+    value_error("position_channels: expected None or \"ignore\", not \"" + *position_channels + "\"");
+  r.ignore_positions = position_channels.has_value();
+  return r;
+}
+
+constexpr const char* kReadingDoc =
+    "`position_tolerance` (relative to the skeleton's height, default 1e-9) and\n"
+    "`position_channels` (None, or \"ignore\": rotations only) say how BVH position\n"
+    "channels are read: a joint's position channels are its local translation in\n"
+    "place of OFFSET (Blender's reading; three.js adds them); below the root, ones\n"
+    "that stay within the tolerance are placement, ones that vary more raise\n"
+    "FormatError unless \"ignore\" places each joint by its first frame's values.";
 
 }  // namespace
 
@@ -76,10 +97,12 @@ a distance matrix or a k-NN database (made by :func:`load`).)doc")
   m.def(
       "load",
       [](const std::vector<Path>& files, std::optional<Path> reference, const py::object& frames,
-         std::optional<double> fps, std::optional<long> stride, std::optional<double> source_fps, int threads) {
+         std::optional<double> fps, std::optional<long> stride, std::optional<double> source_fps, int threads,
+         double position_tolerance, std::optional<std::string> position_channels) {
         LoadOptions o;
         if (reference) o.reference = reference->string();
         o.source_fps = source_fps;
+        o.bvh = bvh_reading(position_tolerance, position_channels);
         const FrameSelection sel = selection_of(frames, fps, stride);
         std::vector<std::string> paths;
         for (const Path& f : files) paths.push_back(f.string());
@@ -89,8 +112,10 @@ a distance matrix or a k-NN database (made by :func:`load`).)doc")
       },
       py::arg("files"), py::arg("reference") = py::none(), py::arg("frames") = py::none(),
       py::arg("fps") = py::none(), py::arg("stride") = py::none(), py::arg("source_fps") = py::none(),
-      py::arg("threads") = 0,
-      R"doc(load(files, reference=None, frames=None, fps=None, stride=None, source_fps=None, threads=0) -> PoseSet
+      py::arg("threads") = 0, py::arg("position_tolerance") = BvhReading{}.position_tolerance,
+      py::arg("position_channels") = py::none(),
+      (R"doc(load(files, reference=None, frames=None, fps=None, stride=None, source_fps=None, threads=0,
+     position_tolerance=1e-9, position_channels=None) -> PoseSet
 
 The selected frames of motion files of any format (.amc/.amc.gz with their ASF,
 .bvh) on ONE reference model, read by joint name, the rule the CLI's `matrix`
@@ -98,37 +123,45 @@ and the experiments use. `reference` is a .asf or .bvh model (default: the
 first file's own); `frames` is "0,10,20", "A:B" (negative from the end) or a
 list of ints; `fps` or `stride` down-sample; `source_fps` is the rate of AMC
 files (default 120; a BVH has its own). Raises FormatError on bad files or joints
-that do not match (listing them), ValueError on selections that cannot be met.)doc");
+that do not match (listing them), ValueError on selections that cannot be met.
+)doc" + std::string(kReadingDoc)).c_str());
 
   m.def(
       "load_model",
-      [](const Path& path) {
+      [](const Path& path, double position_tolerance, std::optional<std::string> position_channels) {
+        const BvhReading reading = bvh_reading(position_tolerance, position_channels);
         std::string p = path.string();
         py::gil_scoped_release release;
-        return std::make_shared<Skeleton>(read_model(p));
+        return std::make_shared<Skeleton>(read_model(p, reading));
       },
-      py::arg("path"),
-      R"doc(load_model(path) -> Skeleton
+      py::arg("path"), py::arg("position_tolerance") = BvhReading{}.position_tolerance,
+      py::arg("position_channels") = py::none(),
+      (R"doc(load_model(path, position_tolerance=1e-9, position_channels=None) -> Skeleton
 
 A kinematic model from an ASF skeleton or from the hierarchy of a BVH file
-(conventions.md, "BVH as a kinematic model").)doc");
+(conventions.md, "BVH as a kinematic model").
+)doc" + std::string(kReadingDoc)).c_str());
 
   m.def(
       "load_motion",
-      [](const Path& path, std::optional<Path> reference, std::optional<double> source_fps) {
+      [](const Path& path, std::optional<Path> reference, std::optional<double> source_fps,
+         double position_tolerance, std::optional<std::string> position_channels) {
         LoadOptions o;
         if (reference) o.reference = reference->string();
         o.source_fps = source_fps;
+        o.bvh = bvh_reading(position_tolerance, position_channels);
         std::string p = path.string();
         py::gil_scoped_release release;
         MotionLoader loader(o);
         return std::make_shared<Motion>(loader.motion(p));
       },
       py::arg("path"), py::arg("reference") = py::none(), py::arg("source_fps") = py::none(),
-      R"doc(load_motion(path, reference=None, source_fps=None) -> Motion
+      py::arg("position_tolerance") = BvhReading{}.position_tolerance, py::arg("position_channels") = py::none(),
+      (R"doc(load_motion(path, reference=None, source_fps=None, position_tolerance=1e-9, position_channels=None) -> Motion
 
 Every frame of a motion file (.amc/.amc.gz beside its ASF, or .bvh) on the
-`reference` model (.asf or .bvh; default: the file's own), read by joint name.)doc");
+`reference` model (.asf or .bvh; default: the file's own), read by joint name.
+)doc" + std::string(kReadingDoc)).c_str());
 }
 
 }  // namespace posegeo::python

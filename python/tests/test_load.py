@@ -43,3 +43,29 @@ def test_load_selects_frames_like_the_cli(data_dir):
         posegeo.load(files[:1], fps=500)  # above the source rate
     with pytest.raises(posegeo.FormatError):
         posegeo.load([os.path.join(BVH, "mocapbank_walk.bvh"), os.path.join(BVH, "mixamo_freebvh.bvh")])
+
+
+def test_bvh_position_channel_options():
+    # Bandai-Namco excerpts (tests/data/README.md): six channels on every joint. In BOW the
+    # top joint holds still (the frame, not a point) and the noise is placement; in RUN the
+    # top joint moves, so it is the root and Hips' position channels truly vary.
+    bow = os.path.join(BVH, "bandai_namco_bow_active.bvh")
+    run = os.path.join(BVH, "bandai_namco_run_normal.bvh")
+    raw = posegeo.load_bvh(bow)
+    model = posegeo.load_model(bow)
+    assert model.names[0] == "Hips" and model.joints == raw.joints - 1
+    motion = posegeo.load_motion(bow)
+    # Global FK is the file's own positions (joint_Root's row left out).
+    F = model.fk(motion.theta[3], root=motion.root[3])
+    assert np.allclose(np.asarray(F).reshape(-1, 3), raw.positions(3)[1:], rtol=0, atol=1e-9)
+    with pytest.raises(posegeo.FormatError, match="--position-tolerance|--position-channels ignore"):
+        posegeo.load_model(bow, position_tolerance=0)
+    with pytest.raises(posegeo.FormatError, match="--position-channels ignore"):
+        posegeo.load_motion(run)
+    ignored = posegeo.load_motion(run, position_channels="ignore")
+    assert ignored.theta.shape == (len(posegeo.load_bvh(run)), posegeo.load_model(run, position_channels="ignore").dofs)
+    assert len(posegeo.load([run], position_channels="ignore", frames=[0, 1])) == 2
+    with pytest.raises(ValueError):
+        posegeo.load_model(run, position_channels="add")
+    with pytest.raises(ValueError):
+        posegeo.load_model(bow, position_tolerance=-1)

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cctype>
+#include <cmath>
 #include <exception>
 #include <filesystem>
 #include <thread>
@@ -58,13 +59,16 @@ std::optional<std::string> own_asf(const std::string& motion_path) {
   return only;
 }
 
-Skeleton read_model(const std::string& path) {
-  if (is_bvh_path(path)) return bvh_skeleton(read_bvh(path));
+Skeleton read_model(const std::string& path, const BvhReading& bvh) {
+  if (is_bvh_path(path)) return bvh_skeleton(read_bvh(path), bvh);
   return read_asf(path);
 }
 
 MotionLoader::MotionLoader(LoadOptions options) : options_(std::move(options)) {
   if (options_.source_fps) check_range("--source-fps", *options_.source_fps, kMinFrameRate, kMaxFrameRate, "Hz");
+  const double tol = options_.bvh.position_tolerance;
+  if (!(std::isfinite(tol) && tol >= 0))
+    throw UsageError("--position-tolerance: " + number_text(tol) + " is not a finite number >= 0");
 }
 
 std::shared_ptr<const Skeleton> MotionLoader::shared_model(const std::string& first_motion) {
@@ -79,7 +83,7 @@ std::shared_ptr<const Skeleton> MotionLoader::shared_model(const std::string& fi
       throw UsageError("no skeleton: give --asf S.asf (no .asf file found beside " + first_motion + ")");
     std::error_code ec;
     if (!fs::exists(path, ec)) throw InputError(path, 0, "no such file");
-    reference_ = std::make_shared<const Skeleton>(read_model(path));
+    reference_ = std::make_shared<const Skeleton>(read_model(path, options_.bvh));
   }
   return reference_;
 }
@@ -89,7 +93,7 @@ const Skeleton& MotionLoader::model(const std::string& first_motion) { return *s
 const Skeleton& MotionLoader::own_model(const std::string& path) {
   std::lock_guard lock(mutex_);
   auto it = own_.find(path);
-  if (it == own_.end()) it = own_.emplace(path, std::make_unique<Skeleton>(read_model(path))).first;
+  if (it == own_.end()) it = own_.emplace(path, std::make_unique<Skeleton>(read_model(path, options_.bvh))).first;
   return *it->second;
 }
 
@@ -102,7 +106,7 @@ Motion MotionLoader::read_motion(const std::string& path) {
       throw UsageError("--source-fps: " + path + " is a BVH, which has its own Frame Time");
     const BvhMotion bvh = read_bvh(path);
     if (same_file(path, ref.source)) return bvh_motion(bvh, ref);
-    const Skeleton own = bvh_skeleton(bvh);
+    const Skeleton own = bvh_skeleton(bvh, options_.bvh);
     return retarget(bvh_motion(bvh, own), own, ref);
   }
   if (ref.format == ModelFormat::Bvh && !own_asf(path))

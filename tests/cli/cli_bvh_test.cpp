@@ -100,6 +100,40 @@ TEST_F(CliBvh, GeodesicWrittenAsBvhKeepsTheRig) {
   EXPECT_NE(r.err.find("needs an ASF model"), std::string::npos) << r.err;
 }
 
+TEST_F(CliBvh, EveryCommandMeasuresASixChannelFileWithAStaticTopJoint) {
+  // Bandai-Namco (tests/data/README.md): six channels on every joint, the non-root ones
+  // repeating OFFSET with ~1e-12 of noise, joint_Root holding still above Hips.
+  const std::string bow = (fs::path(POSEGEO_TEST_DATA) / "bvh" / "bandai_namco_bow_active.bvh").string();
+  const posegeo::BvhMotion b = posegeo::read_bvh(bow);
+  const posegeo::Skeleton s = posegeo::bvh_skeleton(b);
+  const posegeo::Motion m = posegeo::bvh_motion(b, s);
+  Json j = json_of("info " + quote(bow) + " --json");
+  EXPECT_EQ(j["skeleton"]["joints"], b.num_joints() - 1);  // joint_Root is the frame, no point
+  EXPECT_EQ(j["bvh"]["root"], "Hips");
+  EXPECT_EQ(j["bvh"]["frame_joints"], Json::array({"joint_Root"}));
+  EXPECT_EQ(j["bvh"]["position_channels"], posegeo::kBvhPositionReading);
+  j = json_of("fk " + quote(bow) + " --frames 0,7 --json");
+  EXPECT_EQ(j["frames"].size(), 2u);
+  j = json_of("distance " + quote(bow + "@0") + " " + quote(bow + "@7") + " --json");
+  const Eigen::VectorXd x = m.theta.row(0).transpose(), y = m.theta.row(7).transpose();
+  EXPECT_NEAR(j["distances"]["angle"].get<double>(), (x - y).norm(), 1e-12);
+  EXPECT_NEAR(j["distances"]["position"].get<double>(),
+              (posegeo::forward_kinematics(s, x) - posegeo::forward_kinematics(s, y)).norm(), 1e-9);
+  EXPECT_GT(j["distances"]["geodesic"].get<double>(), 0.0);
+  const fs::path g = tmp / "g.bvh";
+  json_of("geodesic " + quote(bow + "@0") + " " + quote(bow + "@7") + " --segments 4 --out " + quote(g.string()) +
+          " --json");
+  const posegeo::BvhMotion back = posegeo::read_bvh(g.string());
+  ASSERT_EQ(back.num_joints(), b.num_joints());  // joint_Root written back above Hips
+  EXPECT_EQ(back.joints[0].name, "joint_Root");
+  EXPECT_EQ(posegeo::bvh_skeleton(back).root.name, "Hips");
+  json_of("matrix " + quote(bow) + " --metric position --out " + quote((tmp / "D.npy").string()) + " --json");
+  EXPECT_EQ(posegeo::read_npy((tmp / "D.npy").string()).rows(), b.frames());
+  json_of("knn " + quote(bow) + " --k 2 --metric angle --out " + quote((tmp / "nn").string()) + " --json");
+  auto r = cli("view motion " + quote(bow) + " --out " + quote((tmp / "v.html").string()));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 TEST_F(CliBvh, RequestsThatCannotBeMetSaySo) {
   auto r = cli("fk " + quote(walk) + " --source-fps 60");
   EXPECT_EQ(r.exit_code, 2);

@@ -26,7 +26,12 @@ sys.path.insert(0, str(HERE))
 
 import bvh_reference as ref  # noqa: E402
 
-REAL = ["mixamo_freebvh.bvh", "mocapbank_walk.bvh", "pymo_meredith_walk.bvh", "threejs_pirouette.bvh"]
+REAL = ["mixamo_freebvh.bvh", "mocapbank_walk.bvh", "pymo_meredith_walk.bvh", "threejs_pirouette.bvh",
+        "bandai_namco_bow_active.bvh"]
+# Bandai-Namco excerpts (tests/data/README.md): six channels on every joint, the non-root
+# ones repeating OFFSET (±1e-12 in `BOW`), a static top joint `joint_Root` above `Hips`.
+BOW = "bandai_namco_bow_active.bvh"
+RUN = "bandai_namco_run_normal.bvh"  # joint_Root moves, so it is the root and Hips' positions vary
 RTOL = 1e-9
 
 
@@ -53,16 +58,18 @@ def fk_json(cli, path, frames, *extra):
     return json.loads(r.stdout)
 
 
-def check_against_reference(b, j, frames, pose_only, what):
-    names = [jt.name for jt in b.joints]
+def check_against_reference(b, j, frames, pose_only, what, ignore_positions=False):
+    keep = ref.model_joints(b)  # the root and below (the frame joints above it are no points)
+    joints = [b.joints[k] for k in keep]
+    names = [jt.name for jt in joints]
     got_names = j["joints"]
-    assert len(got_names) == len(names), f"{what}: {len(got_names)} joints, the file has {len(names)} (End Sites included)"
-    for jt, g in zip(b.joints, got_names):
+    assert len(got_names) == len(names), f"{what}: {len(got_names)} joints, the model has {len(names)} (End Sites included)"
+    for jt, g in zip(joints, got_names):
         if not jt.end_site:  # End Site names are a naming choice; joints keep the file's names
             assert g == jt.name, what
     assert [fr["index"] for fr in j["frames"]] == frames, what
     for fr in j["frames"]:
-        want = ref.positions(b, fr["index"], pose_only=pose_only)
+        want = ref.positions(b, fr["index"], pose_only=pose_only, ignore_positions=ignore_positions)[keep]
         got = np.asarray(fr["positions"], float)
         assert got.shape == want.shape, what
         scale = max(1.0, float(np.abs(want).max()))
@@ -73,16 +80,39 @@ def check_against_reference(b, j, frames, pose_only, what):
 
 def test_reference_by_hand():
     # The reference itself against positions worked out by hand (the same file and
-    # numbers as tests/io/bvh_test.cpp, MiniPositionsByHand).
+    # numbers as tests/io/bvh_test.cpp, MiniPositionsByHand). The leg's Xposition
+    # channel is its x in place of OFFSET's 1 (Blender's reading): 0, then 0.5.
     b = ref.parse(DATA / "mini.bvh")
-    rest = [[0, 0, 0], [0, 1, 0], [0, 3, 0], [1, 0, 0], [1, -3, 0]]
+    rest = [[0, 0, 0], [0, 1, 0], [0, 3, 0], [0, 0, 0], [0, -3, 0]]
     np.testing.assert_allclose(ref.positions(b, 0, pose_only=False), rest, atol=1e-15)
-    moved = [[10, 20, 30], [9, 20, 30], [9, 18, 30], [10, 21.5, 30], [10, 24.5, 30]]
+    moved = [[10, 20, 30], [9, 20, 30], [9, 18, 30], [10, 20.5, 30], [10, 23.5, 30]]
     np.testing.assert_allclose(ref.positions(b, 1, pose_only=False), moved, atol=1e-13)
     # Pose-only: root at the origin, unturned; the leg's own 90° about z and its
     # 0.5 along x remain.
-    np.testing.assert_allclose(ref.positions(b, 1), [[0, 0, 0], [0, 1, 0], [-2, 1, 0], [1.5, 0, 0], [4.5, 0, 0]],
+    np.testing.assert_allclose(ref.positions(b, 1), [[0, 0, 0], [0, 1, 0], [-2, 1, 0], [0.5, 0, 0], [3.5, 0, 0]],
                                atol=1e-13)
+    assert ref.root_joint(b) == 0 and ref.height(b) == 6.0
+
+
+def test_reference_root_rule_by_hand():
+    # A still top joint above a moving one: the moving one is the root; with one frame,
+    # nothing moves and the top joint is the root.
+    text = ("HIERARCHY\nROOT top\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zrotation\n"
+            "JOINT hips\n{\nOFFSET 0 5 0\nCHANNELS 4 Xposition Yposition Zposition Zrotation\n"
+            "End Site\n{\nOFFSET 0 1 0\n}\n}\n}\nMOTION\nFrames: 2\nFrame Time: 0.1\n"
+            "7 0 0 0 2 0 0\n7 0 0 1 2 0 90\n")
+    path = pathlib.Path(os.environ.get("TMPDIR", "/tmp")) / "posegeo_root_rule.bvh"
+    path.write_text(text)
+    try:
+        b = ref.parse(path)
+        assert ref.root_joint(b) == 1 and ref.model_joints(b) == [1, 2]
+        # Global: top at (7, 0, 0); hips at its channels (1, 2, 0) in place of OFFSET (0, 5, 0).
+        np.testing.assert_allclose(ref.positions(b, 1, pose_only=False), [[7, 0, 0], [8, 2, 0], [7, 2, 0]], atol=1e-15)
+        np.testing.assert_allclose(ref.positions(b, 1)[1:], [[0, 0, 0], [0, 1, 0]], atol=1e-15)
+        b.values = b.values[:1]
+        assert ref.root_joint(b) == 0
+    finally:
+        path.unlink()
 
 
 def test_real_files_have_what_they_are_here_for():
@@ -98,6 +128,16 @@ def test_real_files_have_what_they_are_here_for():
     assert orders["pymo_meredith_walk.bvh"] == {("X", "Y", "Z")}
     assert ref.parse(DATA / "bvh" / "threejs_pirouette.bvh").joints[0].channels == ["Zrotation", "Yrotation", "Xrotation"]
     assert np.any(ref.parse(DATA / "bvh" / "pymo_meredith_walk.bvh").joints[0].offset != 0)
+    for name in (BOW, RUN):
+        b = ref.parse(DATA / "bvh" / name)
+        assert all(len(j.channels) == 6 for j in b.joints if not j.end_site), name
+        assert b.joints[0].name == "joint_Root" and b.joints[1].name == "Hips"
+    bow = ref.parse(DATA / "bvh" / BOW)
+    assert not np.any(bow.values[:, :6] != bow.values[0, :6])  # the top joint holds still
+    assert ref.root_joint(bow) == 1
+    # Float noise: position channels below the root move by ~1e-12, within the tolerance.
+    assert ref.varying_position_channels(bow, 0) and not ref.varying_position_channels(bow)
+    assert ref.root_joint(ref.parse(DATA / "bvh" / RUN)) == 0
 
 
 @pytest.mark.parametrize("name", REAL + ["six_channel_constant.bvh"])
@@ -117,19 +157,80 @@ def test_fk_global_matches_reference(cli, name):
 
 
 def test_constant_non_root_position_channels_are_fixed_placement():
-    # The rule itself, on the reference: OFFSET + the constant value, with the channel
-    # dropped, gives the same points whichever way the channels were listed.
-    b = ref.parse(DATA / "bvh" / "six_channel_constant.bvh")
-    assert ref.varying_position_channels(b) == []
-    moved = ref.parse(DATA / "bvh" / "six_channel_constant.bvh")
-    for j in moved.joints:
-        if j.parent >= 0 and any(c.endswith("position") for c in j.channels):
-            for c, name in enumerate(j.channels):
-                if name.endswith("position"):
-                    j.offset = j.offset + np.eye(3)["XYZ".index(name[0])] * b.values[0, j.first + c]
-                    moved.values[:, j.first + c] = 0
-    for f in frames_of(b):
-        np.testing.assert_allclose(ref.positions(moved, f), ref.positions(b, f), rtol=0, atol=1e-12)
+    # The rule itself, on the reference: the first frame's value in place of OFFSET, with
+    # the channel dropped, gives the same points (to the channels' own noise) whichever
+    # way the channels were listed.
+    for name in ("six_channel_constant.bvh", BOW):
+        b = ref.parse(DATA / "bvh" / name)
+        assert ref.varying_position_channels(b) == []
+        moved = ref.parse(DATA / "bvh" / name)
+        below = set(ref.model_joints(b)[1:])
+        keep_cols, col = [], 0
+        for k, j in enumerate(moved.joints):
+            kept = []
+            for c, ch in enumerate(j.channels):
+                if k in below and ch.endswith("position"):
+                    j.offset = j.offset.copy()
+                    j.offset["XYZ".index(ch[0])] = b.values[0, j.first + c]
+                else:
+                    kept.append(ch)
+                    keep_cols.append(j.first + c)
+            j.channels, j.first = kept, col
+            col += len(kept)
+        moved.values = b.values[:, keep_cols]
+        assert ref.root_joint(moved) == ref.root_joint(b)
+        for f in frames_of(b):
+            np.testing.assert_allclose(ref.positions(moved, f), ref.positions(b, f), rtol=0, atol=1e-9, err_msg=name)
+
+
+def test_bones_are_their_offsets_where_the_channels_repeat_them(cli):
+    # Bandai-Namco's channels repeat OFFSET (to ~1e-5): every segment is |OFFSET| long, in
+    # posegeo and in the reference; three.js' reading (OFFSET + channels) doubles them.
+    path = DATA / "bvh" / BOW
+    b = ref.parse(path)
+    keep = ref.model_joints(b)
+    j = fk_json(cli, path, [0, 5])
+    for fr in j["frames"]:
+        P = np.asarray(fr["positions"], float)
+        for row, k in enumerate(keep[1:], start=1):
+            jt = b.joints[k]
+            seg = np.linalg.norm(P[row] - P[keep.index(jt.parent)])
+            assert abs(seg - np.linalg.norm(jt.offset)) <= 1e-9 * max(1.0, np.linalg.norm(jt.offset)), jt.name
+            if not jt.end_site and np.linalg.norm(jt.offset) > 1:
+                doubled = np.linalg.norm(jt.offset + b.values[fr["index"], jt.first : jt.first + 3])
+                assert abs(doubled - 2 * np.linalg.norm(jt.offset)) < 1e-4, jt.name
+
+
+def test_info_states_the_reading(cli):
+    r = run(cli, "info", DATA / "bvh" / BOW, "--json")
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    assert j["bvh"]["position_channels"] == "local translation in place of OFFSET (Blender); three.js adds them to OFFSET"
+    assert j["bvh"]["root"] == "Hips" and j["bvh"]["frame_joints"] == ["joint_Root"]
+    b = ref.parse(DATA / "bvh" / BOW)
+    assert j["skeleton"]["joints"] == len(ref.model_joints(b)) == len(b.joints) - 1
+    assert j["motion"]["frames"] == b.frames
+    r = run(cli, "info", DATA / "bvh" / BOW)
+    assert r.returncode == 0 and "in place of OFFSET" in r.stdout and "joint_Root" in r.stdout, r.stdout
+
+
+def test_distance_on_a_six_channel_file_matches_reference(cli):
+    # position = ‖F(θ₁) − F(θ₂)‖ over the points `fk` reports; angle = ‖θ₁ − θ₂‖ over the
+    # rotation channels below the root (radians); both from the reference's numbers.
+    path = DATA / "bvh" / BOW
+    b = ref.parse(path)
+    r = run(cli, "distance", f"{path}@0", f"{path}@7", "--metric", "angle,position", "--json")
+    assert r.returncode == 0, r.stderr
+    d = json.loads(r.stdout)["distances"]
+    keep = ref.model_joints(b)
+    names = fk_json(cli, path, [0])["joints"]
+    own = [b.joints[k].name for k in keep]
+    rows = [keep[own.index(n)] for n in names]
+    want = np.linalg.norm(ref.positions(b, 0)[rows] - ref.positions(b, 7)[rows])
+    assert abs(d["position"] - want) <= 1e-9 * want
+    cols = [j.first + c for k in keep[1:] for j in [b.joints[k]] for c, ch in enumerate(j.channels) if ch.endswith("rotation")]
+    want = np.linalg.norm(np.radians(b.values[0, cols] - b.values[7, cols]))
+    assert abs(d["angle"] - want) <= 1e-12 * want
 
 
 def test_varying_non_root_position_channels_are_refused(cli):
@@ -140,4 +241,29 @@ def test_varying_non_root_position_channels_are_refused(cli):
         assert r.returncode == 3, f"fk {extra}: exit {r.returncode}, expected 3 (not a rigid skeleton)\n{r.stdout[:200]}"
         assert r.stdout == ""
         assert "RightKnee" in r.stderr and "Yposition" in r.stderr, r.stderr
+        assert "--position-channels ignore" in r.stderr, r.stderr
         assert r.stderr.startswith("posegeo: ") and "six_channel_varying.bvh" in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("name", ["six_channel_varying.bvh", RUN])
+def test_position_channels_ignore_reads_rotations_only(cli, name):
+    # Every joint below the root placed by its first frame's position channels.
+    path = DATA / "bvh" / name
+    b = ref.parse(path)
+    assert ref.varying_position_channels(b)
+    frames = frames_of(b)
+    for pose_only, extra in ((True, []), (False, ["--global"])):
+        j = fk_json(cli, path, frames, "--position-channels", "ignore", *extra)
+        check_against_reference(b, j, frames, pose_only, f"{name} ignore {extra}", ignore_positions=True)
+
+
+def test_position_tolerance(cli):
+    # 1e-12 of noise is more than a tolerance of 0: exit 3 naming the joint; a bad value is exit 2.
+    path = DATA / "bvh" / BOW
+    (joint, channel), *_ = ref.varying_position_channels(ref.parse(path), 0)
+    r = run(cli, "fk", path, "--frames", "0", "--position-tolerance", "0")
+    assert r.returncode == 3 and joint in r.stderr and channel in r.stderr and r.stdout == "", r.stderr
+    r = run(cli, "fk", path, "--frames", "0", "--position-tolerance", "-1")
+    assert r.returncode == 2 and "--position-tolerance" in r.stderr, r.stderr
+    r = run(cli, "fk", path, "--frames", "0", "--position-channels", "add")
+    assert r.returncode == 2 and "--position-channels" in r.stderr, r.stderr
