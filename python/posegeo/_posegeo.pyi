@@ -193,12 +193,25 @@ def load(
     stride: Optional[int] = None,
     source_fps: Optional[float] = None,
     threads: int = 0,
+    position_tolerance: float = 1e-9,
+    position_channels: Optional[str] = None,
 ) -> PoseSet: ...
 def load_rows(
-    path: PathLike, reference: Optional[PathLike] = None, source_fps: Optional[float] = None, threads: int = 0
+    path: PathLike,
+    reference: Optional[PathLike] = None,
+    source_fps: Optional[float] = None,
+    threads: int = 0,
+    position_tolerance: float = 1e-9,
+    position_channels: Optional[str] = None,
 ) -> PoseSet: ...
-def load_model(path: PathLike) -> Skeleton: ...
-def load_motion(path: PathLike, reference: Optional[PathLike] = None, source_fps: Optional[float] = None) -> Motion: ...
+def load_model(path: PathLike, position_tolerance: float = 1e-9, position_channels: Optional[str] = None) -> Skeleton: ...
+def load_motion(
+    path: PathLike,
+    reference: Optional[PathLike] = None,
+    source_fps: Optional[float] = None,
+    position_tolerance: float = 1e-9,
+    position_channels: Optional[str] = None,
+) -> Motion: ...
 def parse_bvh(text: str, name: str = "<string>") -> BvhMotion: ...
 def to_bvh(skeleton: Skeleton, motion: Motion) -> BvhMotion: ...
 @overload
