@@ -62,7 +62,7 @@ void naive_fk(const Skeleton& s, const double* theta, std::vector<Eigen::Matrix3
 
 void BM_ForwardKinematics(benchmark::State& state) {
   const Data& d = data();
-  Eigen::VectorXd F(3 * d.skeleton.joints());
+  Eigen::VectorXd F(3 * d.skeleton.points());
   std::size_t i = 0;
   for (auto _ : state) {
     forward_kinematics(d.skeleton, pose(d, i++), F);
@@ -75,7 +75,7 @@ BENCHMARK(BM_ForwardKinematics);
 
 void BM_ForwardKinematicsNaiveEigen(benchmark::State& state) {
   const Data& d = data();
-  Eigen::VectorXd F(3 * d.skeleton.joints());
+  Eigen::VectorXd F(3 * d.skeleton.points());
   std::vector<Eigen::Matrix3d> R(d.skeleton.num_bones());
   std::size_t i = 0;
   for (auto _ : state) {
@@ -92,7 +92,7 @@ void BM_ForwardKinematicsBatch(benchmark::State& state) {
   const auto n = state.range(0);
   RowMatrixXd thetas(n, d.skeleton.dofs);
   for (Eigen::Index i = 0; i < n; ++i) thetas.row(i) = d.poses.row(i % d.poses.rows());
-  RowMatrixXd out(n, 3 * d.skeleton.joints());
+  RowMatrixXd out(n, 3 * d.skeleton.points());
   for (auto _ : state) {
     forward_kinematics_batch(d.skeleton, thetas, out);
     benchmark::DoNotOptimize(out.data());
@@ -104,7 +104,7 @@ BENCHMARK(BM_ForwardKinematicsBatch)->Arg(8)->Arg(1024)->Arg(65536);
 
 void BM_Jacobian(benchmark::State& state) {
   const Data& d = data();
-  Eigen::MatrixXd J(3 * d.skeleton.joints(), d.skeleton.dofs);
+  Eigen::MatrixXd J(3 * d.skeleton.points(), d.skeleton.dofs);
   std::size_t i = 0;
   for (auto _ : state) {
     jacobian(d.skeleton, pose(d, i++), J);
@@ -117,8 +117,8 @@ BENCHMARK(BM_Jacobian);
 
 void BM_JacobianWithF(benchmark::State& state) {
   const Data& d = data();
-  Eigen::MatrixXd J(3 * d.skeleton.joints(), d.skeleton.dofs);
-  Eigen::VectorXd F(3 * d.skeleton.joints());
+  Eigen::MatrixXd J(3 * d.skeleton.points(), d.skeleton.dofs);
+  Eigen::VectorXd F(3 * d.skeleton.points());
   std::size_t i = 0;
   for (auto _ : state) {
     jacobian(d.skeleton, pose(d, i++), J, &F);

@@ -96,7 +96,7 @@ const Cmu30& cmu30() {
 const RowMatrixXd& cmu30_F() {
   static const RowMatrixXd F = [] {
     const Cmu30& d = cmu30();
-    RowMatrixXd all(d.theta.rows(), 3 * d.ref.joints());
+    RowMatrixXd all(d.theta.rows(), 3 * d.ref.points());
     forward_kinematics_batch(d.ref, d.theta, all);
     std::vector<int> keep;
     for (int c = 0; c < all.cols(); ++c)

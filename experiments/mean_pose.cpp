@@ -18,7 +18,7 @@ namespace posegeo::experiments {
 
 double geodesic_approx_with_gradient(const Skeleton& s, const Eigen::VectorXd& a, const Eigen::VectorXd& b,
                                      int segments, Eigen::VectorXd* grad) {
-  const Eigen::Index rows = 3 * s.joints();
+  const Eigen::Index rows = 3 * s.points();
   Eigen::MatrixXd J_prev(rows, s.dofs), J(rows, s.dofs);
   Eigen::VectorXd F_prev(rows), F(rows);
   if (grad) {
@@ -172,7 +172,7 @@ nlohmann::json run_mean_pose(Context& ctx) {
   for (std::size_t i = 0; i < idx.size(); ++i) thetas.row(i) = m.theta.row(idx[i]);
 
   const int n = static_cast<int>(idx.size());
-  const Eigen::Index rows_F = 3 * s.joints();
+  const Eigen::Index rows_F = 3 * s.points();
   Eigen::VectorXd euclid = Eigen::VectorXd::Zero(rows_F);
   std::vector<Eigen::VectorXd> F(n);
   for (int i = 0; i < n; ++i) {
@@ -190,7 +190,7 @@ nlohmann::json run_mean_pose(Context& ctx) {
     for (const auto& f : F) q += (f - p).squaredNorm();
     return q;
   };
-  const double rms_gap = std::sqrt((euclid - F_intrinsic).squaredNorm() / s.joints());
+  const double rms_gap = std::sqrt((euclid - F_intrinsic).squaredNorm() / s.points());
 
   nlohmann::json out = {
       {"trial", data.entry(row).trial},

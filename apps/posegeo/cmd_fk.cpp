@@ -76,9 +76,9 @@ void run_fk(const FkArgs& a) {
     Eigen::VectorXd F = a.global ? forward_kinematics_global(s, theta, m.root.row(f).transpose())
                                  : forward_kinematics(s, theta);
     require_finite(F, "the joint positions of frame " + std::to_string(f), {s.source, a.motion});
-    pos.push_back(Eigen::Map<const Positions>(F.data(), s.joints(), 3));
+    pos.push_back(Eigen::Map<const Positions>(F.data(), s.points(), 3));
   }
-  emit(a, s.joint_names(), idx, pos);
+  emit(a, s.point_names(), idx, pos);
 }
 
 }  // namespace

@@ -26,7 +26,10 @@ void run_info(const InfoArgs& a) {
                      {"root_dofs", static_cast<int>(model.root.order.size())},
                      {"length_unit", model.length_unit},
                      {"format", model.format == ModelFormat::Bvh ? "bvh" : "asf"},
-                     {"names", model.joint_names()}};
+                     {"names", model.joint_names()},
+                     // The points of F (each distinct place once): fk's and the viewer's joints.
+                     {"points", model.points()},
+                     {"point_names", model.point_names()}};
   if (!a.motion.empty()) {
     const Motion& m = loader.motion(a.motion);
     out["motion"] = {{"frames", m.frames()}, {"fps", m.fps}};
@@ -36,7 +39,9 @@ void run_info(const InfoArgs& a) {
     return;
   }
   const Json& s = out["skeleton"];
-  std::cout << "skeleton: " << s["joints"] << " joints, " << s["bones"] << " bones, " << s["dofs"]
+  std::cout << "skeleton: " << s["joints"] << " joints";
+  if (model.points() != model.joints()) std::cout << " (" << s["points"] << " distinct points)";
+  std::cout << ", " << s["bones"] << " bones, " << s["dofs"]
             << " dofs (+" << s["root_dofs"] << " root), length unit " << s["length_unit"] << '\n';
   if (out.contains("motion"))
     std::cout << "motion: " << out["motion"]["frames"] << " frames at " << out["motion"]["fps"] << " Hz\n";

@@ -41,7 +41,7 @@ Loaded load_positions(const LoadArgs& load, const std::string& path, int step, b
   l.skeleton = view::skeleton_json(s);
   l.fps = m.fps / step;
   const int n = (m.frames() + step - 1) / step;
-  l.positions.resize(n, 3 * s.joints());
+  l.positions.resize(n, 3 * s.points());
   for (int i = 0; i < n; ++i) {
     const Eigen::VectorXd theta = m.theta.row(i * step).transpose();
     l.positions.row(i) = (pose_only ? forward_kinematics(s, theta)

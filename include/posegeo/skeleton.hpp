@@ -95,9 +95,22 @@ struct Skeleton {
   std::vector<int> dof_bone; // per dof: the bone it belongs to
   std::vector<Axis> dof_axis;  // per dof: its local axis
 
+  // The points of F(θ) (conventions.md, "Joints and F(θ)"): each distinct place
+  // once, in joint order. ASF: every joint. BVH: a joint that sits where an
+  // earlier one does for every θ (a zero OFFSET, or a sibling's OFFSET under the
+  // same parent frame) is not a second point. F has 3·points() entries.
+  std::vector<int> point_joints;  // per point: its joint, the first at that place
+  std::vector<int> joint_point;   // per joint: the point it sits at
+  // Per bone: the radius of its `spheres` term, l_b where the bone ends at a
+  // point of its own and l_b > 0, else 0 (no sphere, or a segment counted already).
+  std::vector<double> sphere_lengths;
+
   int joints() const { return static_cast<int>(bones.size()) + 1; }
+  int points() const { return static_cast<int>(point_joints.size()); }
+  bool is_point(int joint) const { return point_joints[joint_point[joint]] == joint; }
   int num_bones() const { return static_cast<int>(bones.size()); }
   std::vector<std::string> joint_names() const;  // "root", then bone names
+  std::vector<std::string> point_names() const;  // per point: its joint's name
   int find_bone(const std::string& name) const;   // -1 when absent
   // Per dof, radians: (lo, hi), ±inf where the ASF gives no limits.
   Eigen::VectorXd lower_limits() const;

@@ -43,6 +43,15 @@ class Skeleton:
     def names(self) -> list[str]:
         """Joint names: 'root', then the bone names."""
     @property
+    def points(self) -> int:
+        """Points of F: each distinct place once (ASF: = joints)."""
+    @property
+    def point_names(self) -> list[str]:
+        """Per point of F: the name of the first joint at that place."""
+    @property
+    def point_joints(self) -> IntArray:
+        """Per point of F: its joint index."""
+    @property
     def bone_names(self) -> list[str]: ...
     @property
     def parents(self) -> IntArray:
@@ -69,9 +78,9 @@ class Skeleton:
     def find_bone(self, name: str) -> int: ...
     def same_topology(self, other: Skeleton) -> tuple[bool, str]: ...
     def fk(self, theta: ArrayLike, root: Optional[ArrayLike] = None) -> FloatArray:
-        """F(θ): (dofs,) -> (joints, 3); (frames, dofs) -> (frames, joints, 3)."""
+        """F(θ): (dofs,) -> (points, 3); (frames, dofs) -> (frames, points, 3)."""
     def jacobian(self, theta: ArrayLike) -> FloatArray:
-        """∂F/∂θ: (3·joints, dofs)."""
+        """∂F/∂θ: (3·points, dofs)."""
     def metric_tensor(self, theta: ArrayLike) -> FloatArray:
         """G = JᵀJ: (dofs, dofs)."""
     def metric_trace(self, theta: ArrayLike) -> float: ...

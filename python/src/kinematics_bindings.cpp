@@ -13,9 +13,9 @@ namespace {
 
 using SkeletonClass = py::class_<Skeleton, std::shared_ptr<Skeleton>>;
 
-// theta (dofs,) -> joints × 3; thetas (frames, dofs) -> frames × joints × 3.
+// theta (dofs,) -> points × 3; thetas (frames, dofs) -> frames × points × 3.
 py::array fk(const Skeleton& s, const CArray& theta, std::optional<CArray> root) {
-  const py::ssize_t J = s.joints();
+  const py::ssize_t J = s.points();
   if (theta.ndim() == 1) {
     auto t = as_pose(theta, s, "theta");
     py::array_t<double> out({J, py::ssize_t(3)});
@@ -52,7 +52,7 @@ py::array fk(const Skeleton& s, const CArray& theta, std::optional<CArray> root)
 
 py::array jacobian_of(const Skeleton& s, const CArray& theta) {
   auto t = as_pose(theta, s, "theta");
-  Eigen::MatrixXd J(3 * s.joints(), s.dofs);
+  Eigen::MatrixXd J(3 * s.points(), s.dofs);
   jacobian(s, t, J);
   return copy_array(J);
 }
@@ -74,17 +74,18 @@ void init_kinematics(py::module_& m) {
   cls.def("fk", &fk, py::arg("theta"), py::arg("root") = py::none(),
           R"doc(fk(theta, root=None) -> ndarray
 
-Forward kinematics F(θ): the 3-D position of every joint (root first, then the
-end of each bone), pose only (root at the origin, identity orientation).
+Forward kinematics F(θ): the 3-D position of every point (root first, then the
+end of each bone; BVH: each distinct place once, ``point_names``), pose only
+(root at the origin, identity orientation).
 
-theta: one pose (dofs,) -> joints × 3, or a batch (frames, dofs) -> frames ×
-joints × 3 (computed without the GIL). `root` (6,) or (frames, 6): TX TY TZ RX
+theta: one pose (dofs,) -> points × 3, or a batch (frames, dofs) -> frames ×
+points × 3 (computed without the GIL). `root` (6,) or (frames, 6): TX TY TZ RX
 RY RZ (radians) gives the global pose instead (like the CLI's ``--global``).)doc");
   cls.def("jacobian", &jacobian_of, py::arg("theta"),
           R"doc(jacobian(theta) -> ndarray
 
-Analytic Jacobian J = ∂F/∂θ of the pose-only F, (3·joints) × dofs; row 3j+k is
-coordinate k of joint j.)doc");
+Analytic Jacobian J = ∂F/∂θ of the pose-only F, (3·points) × dofs; row 3i+k is
+coordinate k of point i.)doc");
   cls.def(
       "metric_tensor",
       [](const Skeleton& s, const CArray& theta) { return copy_array(metric_tensor(s, as_pose(theta, s, "theta"))); },

@@ -47,7 +47,8 @@ py::array dof_bones(const Skeleton& s) { return int_array(s.dof_bone); }
 
 std::string repr(const Skeleton& s) {
   return "<posegeo.Skeleton '" + s.name + "' from '" + s.source + "': " + std::to_string(s.joints()) +
-         " joints, " + std::to_string(s.num_bones()) + " bones, " + std::to_string(s.dofs) + " dofs>";
+         " joints (" + std::to_string(s.points()) + " points), " + std::to_string(s.num_bones()) + " bones, " +
+         std::to_string(s.dofs) + " dofs>";
 }
 
 }  // namespace
@@ -70,6 +71,14 @@ numbers). Lengths are in the ASF length unit (CMU: ``length 0.45``).
       .def_property_readonly("bones", &Skeleton::num_bones, "Number of bones (CMU: 30).")
       .def_property_readonly("dofs", [](const Skeleton& s) { return s.dofs; }, "Length of θ (CMU: 56).")
       .def_property_readonly("names", &Skeleton::joint_names, "Joint names: 'root', then the bone names.")
+      .def_property_readonly("points", &Skeleton::points,
+                             "Number of points of F (fk's rows): each distinct place once. ASF: = joints; "
+                             "BVH: joints at an earlier joint's place for every θ (a zero OFFSET, or a "
+                             "sibling's OFFSET) are not points of their own.")
+      .def_property_readonly("point_names", &Skeleton::point_names,
+                             "Per point of F: the name of the first joint at that place.")
+      .def_property_readonly("point_joints", [](const Skeleton& s) { return int_array(s.point_joints); },
+                             "Per point of F: its joint index (int64).")
       .def_property_readonly("bone_names", &bone_names, "Bone names in ``:bonedata`` order.")
       .def_property_readonly("parents", &joint_parents,
                              "Parent joint index of every joint (int64, -1 for the root): the joint at the "

@@ -18,10 +18,17 @@ def test_bvh_model_and_motion_match_the_raw_file():
     motion = posegeo.load_motion(path)
     assert model.joints == raw.joints
     assert motion.theta.shape == (len(raw), model.dofs)
-    # Global FK of the model is the file's own joint positions (BvhMotion.positions).
+    # Global FK of the model is the file's own joint positions (BvhMotion.positions), each
+    # distinct place once: Neck, LeftCollar and RightCollar share one OFFSET under Chest2.
     f = len(raw) - 1
     F = model.fk(motion.theta[f], root=motion.root[f])
-    assert np.allclose(np.asarray(F).reshape(-1, 3), raw.positions(f), rtol=0, atol=1e-9)
+    P = raw.positions(f)
+    assert model.points == model.joints - 2 == len(model.point_names)
+    assert np.allclose(np.asarray(F).reshape(-1, 3), P[model.point_joints], rtol=0, atol=1e-9)
+    names = model.names
+    assert [names[j] for j in model.point_joints] == model.point_names
+    for j in set(range(model.joints)) - set(model.point_joints):  # each on a point
+        assert np.abs(np.asarray(F) - P[j]).max(axis=1).min() <= 1e-9, names[j]
 
 
 def test_load_selects_frames_like_the_cli(data_dir):

@@ -4,6 +4,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <tuple>
 #include <unordered_map>
 
 #include "kinematic_plan.hpp"
@@ -11,6 +13,52 @@
 #include <stdexcept>
 
 namespace posegeo {
+namespace {
+
+// The points of F (skeleton.hpp). Joint b+1 sits at p_b = p_parent + Q_parent·t_b
+// + Q_b·e_b, so two joints are at one place for every θ when both have e_b = 0
+// (BVH) and either t_b = 0 (the parent's place) or they share the parent's place
+// and frame and t_b. A joint without rotation dofs whose C_b is its parent's
+// turns with its parent: it shares the parent's frame. Exact comparisons: equal
+// numbers are the same place, anything else is another one. ASF models keep
+// every joint a point, so their F does not change.
+void derive_points(Skeleton& s) {
+  const int n = s.num_bones();
+  s.joint_point.assign(n + 1, 0);
+  s.point_joints.assign(1, 0);
+  std::vector<int> frame(n + 1, 0);  // per joint: the first joint with the same frame
+  std::vector<int> place(n + 1, 0);  // per joint: the first joint at the same place
+  // (parent's place, parent's frame, t_b) -> the first joint placed there.
+  std::map<std::tuple<int, int, double, double, double>, int> placed;
+  for (int b : s.order) {
+    const Bone& bone = s.bones[b];
+    const int j = b + 1, pj = bone.parent + 1;
+    const Eigen::Matrix3d Cp = bone.parent < 0 ? Eigen::Matrix3d::Identity() : s.bones[bone.parent].C;
+    frame[j] = bone.dofs.empty() && bone.C == Cp ? frame[pj] : j;
+    place[j] = j;
+    if (s.format != ModelFormat::Bvh || !(bone.length * bone.direction).isZero(0.0)) continue;
+    const Eigen::Vector3d& t = bone.offset;
+    if (t.isZero(0.0)) place[j] = place[pj];
+    else place[j] = placed.try_emplace({place[pj], frame[pj], t[0], t[1], t[2]}, j).first->second;
+  }
+  // Points in joint order; a joint's place is its first joint in `order`, which
+  // visits parents first, so map places to the first in joint order.
+  std::vector<int> lowest(n + 1, n + 1);
+  for (int j = 0; j <= n; ++j) lowest[place[j]] = std::min(lowest[place[j]], j);
+  std::vector<int> point_of(n + 1, -1);
+  for (int j = 1; j <= n; ++j)
+    if (lowest[place[j]] == j) {
+      point_of[j] = static_cast<int>(s.point_joints.size());
+      s.point_joints.push_back(j);
+    }
+  point_of[0] = 0;
+  for (int j = 0; j <= n; ++j) s.joint_point[j] = point_of[lowest[place[j]]];
+  s.sphere_lengths.assign(n, 0.0);
+  for (int b = 0; b < n; ++b)
+    if (s.bones[b].length > 0 && s.is_point(b + 1)) s.sphere_lengths[b] = s.bones[b].length;
+}
+
+}  // namespace
 
 Eigen::Matrix3d axis_rotation(Axis axis, double radians) {
   static const Eigen::Vector3d e[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
@@ -28,6 +76,13 @@ Eigen::Matrix3d euler_rotation(const std::vector<Axis>& order, const double* rad
 std::vector<std::string> Skeleton::joint_names() const {
   std::vector<std::string> names{root.name};
   for (const auto& b : bones) names.push_back(b.name);
+  return names;
+}
+
+std::vector<std::string> Skeleton::point_names() const {
+  const std::vector<std::string> joint = joint_names();
+  std::vector<std::string> names;
+  for (int j : point_joints) names.push_back(joint[j]);
   return names;
 }
 
@@ -170,6 +225,7 @@ void Skeleton::finalize() {
       pb.t[r] = t[r];
     }
   }
+  derive_points(*this);
   if (!root.position.allFinite() || !root.orientation.allFinite() || !root.offset.allFinite())
     fail(0, "root has a non-finite number");
   root.C = euler_rotation(root.axis_order, root.orientation.data());

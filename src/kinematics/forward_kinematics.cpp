@@ -41,19 +41,25 @@ void check_theta(const Skeleton& s, Eigen::Index n, const char* what) {
 void forward_kinematics(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta,
                         Eigen::Ref<Eigen::VectorXd> F) {
   check_theta(s, theta.size(), "forward_kinematics");
-  if (F.size() != 3 * s.joints()) throw std::invalid_argument("forward_kinematics: F has the wrong size");
+  if (F.size() != 3 * s.points()) throw std::invalid_argument("forward_kinematics: F has the wrong size");
   const std::size_t nd = s.dofs;
   double* a[4];
   scratch.get({nd, nd, detail::kPad * detail::fk_frames_size(s), detail::kPad * detail::fk_positions_size(s)}, a);
   auto [sn, cs, frames, pos] = a;
   detail::sincos_array(theta.data(), sn, cs, s.dofs);
   detail::fk_pass<double, false, false>(s, sn, cs, reinterpret_cast<vec4*>(frames), reinterpret_cast<vec4*>(pos));
-  for (int j = 0; j < s.joints(); ++j)
-    for (int r = 0; r < 3; ++r) F[3 * j + r] = pos[detail::kPad * j + r];
+  // F: the pass's joints that are points (all of them in ASF models).
+  if (s.points() == s.joints()) {
+    for (int j = 0; j < s.joints(); ++j)
+      for (int r = 0; r < 3; ++r) F[3 * j + r] = pos[detail::kPad * j + r];
+  } else {
+    for (int i = 0; i < s.points(); ++i)
+      for (int r = 0; r < 3; ++r) F[3 * i + r] = pos[detail::kPad * s.point_joints[i] + r];
+  }
 }
 
 Eigen::VectorXd forward_kinematics(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta) {
-  Eigen::VectorXd F(3 * s.joints());
+  Eigen::VectorXd F(3 * s.points());
   forward_kinematics(s, theta, F);
   return F;
 }
@@ -71,7 +77,7 @@ Eigen::VectorXd forward_kinematics_global(const Skeleton& s, const Eigen::Ref<co
   }
   const Eigen::Matrix3d R = s.root.C * M * s.root.C.transpose();
   const Eigen::Vector3d p = s.root.offset + root.head<3>();
-  for (int j = 0; j < s.joints(); ++j) F.segment<3>(3 * j) = p + R * F.segment<3>(3 * j);
+  for (int j = 0; j < s.points(); ++j) F.segment<3>(3 * j) = p + R * F.segment<3>(3 * j);
   return F;
 }
 
@@ -111,9 +117,10 @@ void forward_kinematics_batch(const Skeleton& s, const Eigen::Ref<const RowMatri
                               Eigen::Ref<RowMatrixXd> out) {
   constexpr int W = kBatchLanes;
   check_theta(s, thetas.cols(), "forward_kinematics_batch");
-  const int m = 3 * s.joints();
+  const int m = 3 * s.points();
   if (out.rows() != thetas.rows() || out.cols() != m)
-    throw std::invalid_argument("forward_kinematics_batch: out must be poses × 3·joints");
+    throw std::invalid_argument("forward_kinematics_batch: out must be poses × 3·points");
+  const bool all_points = s.points() == s.joints();
   const std::size_t nd = s.dofs;
   double* a[5];
   constexpr std::size_t col = sizeof(Col<BatchLanes>) / sizeof(double);
@@ -137,7 +144,12 @@ void forward_kinematics_batch(const Skeleton& s, const Eigen::Ref<const RowMatri
                                               reinterpret_cast<Col<BatchLanes>*>(pos));
     for (int l = 0; l < lanes; ++l) {
       double* row = out.data() + (p0 + l) * out.outerStride();
-      for (int e = 0; e < m; ++e) row[e] = pos[e * W + l];
+      if (all_points) {
+        for (int e = 0; e < m; ++e) row[e] = pos[e * W + l];
+      } else {
+        for (int i = 0; i < s.points(); ++i)
+          for (int r = 0; r < 3; ++r) row[3 * i + r] = pos[(3 * s.point_joints[i] + r) * W + l];
+      }
     }
   }
   for (Eigen::Index p = blocked; p < poses; ++p) {  // (reuses the scratch: the blocks are done)

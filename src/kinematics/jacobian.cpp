@@ -50,10 +50,11 @@ PoseAxes pose_axes(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& t
   return {pos, axes, pivots};
 }
 
-// Calls f(j, k, c0, c1, c2) with (c0, c1, c2) = w_k × (p_j − p_s) for every nonzero
-// block of J: per bone, each joint of its subtree once, then each of its dofs.
-template <class F>
-inline void for_each_block(const Skeleton& s, const PoseAxes& pa, F&& f) {
+// Calls f(i, k, c0, c1, c2) with (c0, c1, c2) = w_k × (p_j − p_s) for every nonzero
+// block of J (i: the point of joint j): per bone, each point of its subtree once,
+// then each of its dofs. kAllPoints: every joint is a point (ASF), i = j.
+template <bool kAllPoints, class F>
+inline void blocks(const Skeleton& s, const PoseAxes& pa, F&& f) {
   const int n = s.num_bones();
   const std::vector<int>& subtree_end = detail::plan(s).subtree_end;
   for (int i = 0; i < n; ++i) {
@@ -64,14 +65,23 @@ inline void for_each_block(const Skeleton& s, const PoseAxes& pa, F&& f) {
     const double* w = pa.axes + detail::kPad * B.dof_offset;
     for (int m = i; m < subtree_end[i]; ++m) {
       const int j = s.order[m] + 1;
+      if constexpr (!kAllPoints)
+        if (!s.is_point(j)) continue;  // a joint at an earlier one's place: not a row of its own
+      const int row = kAllPoints ? j : s.joint_point[j];
       const double* p = pa.pos + detail::kPad * j;
       const double d0 = p[0] - ps[0], d1 = p[1] - ps[1], d2 = p[2] - ps[2];
       for (int k = 0; k < nd; ++k) {
         const double* a = w + detail::kPad * k;
-        f(j, B.dof_offset + k, a[1] * d2 - a[2] * d1, a[2] * d0 - a[0] * d2, a[0] * d1 - a[1] * d0);
+        f(row, B.dof_offset + k, a[1] * d2 - a[2] * d1, a[2] * d0 - a[0] * d2, a[0] * d1 - a[1] * d0);
       }
     }
   }
+}
+
+template <class F>
+inline void for_each_block(const Skeleton& s, const PoseAxes& pa, F&& f) {
+  if (s.points() == s.joints()) blocks<true>(s, pa, f);
+  else blocks<false>(s, pa, f);
 }
 
 }  // namespace
@@ -79,8 +89,8 @@ inline void for_each_block(const Skeleton& s, const PoseAxes& pa, F&& f) {
 void jacobian(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta, Eigen::Ref<Eigen::MatrixXd> J,
               Eigen::VectorXd* F) {
   const PoseAxes pa = pose_axes(s, theta, "jacobian");
-  if (J.rows() != 3 * s.joints() || J.cols() != s.dofs)
-    throw std::invalid_argument("jacobian: J must be 3·joints × dofs");
+  if (J.rows() != 3 * s.points() || J.cols() != s.dofs)
+    throw std::invalid_argument("jacobian: J must be 3·points × dofs");
   J.setZero();
   double* const data = J.data();
   const Eigen::Index ld = J.outerStride();
@@ -91,21 +101,21 @@ void jacobian(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta,
     e[2] = c2;
   });
   if (F) {
-    F->resize(3 * s.joints());
-    for (int j = 0; j < s.joints(); ++j)
-      for (int r = 0; r < 3; ++r) (*F)[3 * j + r] = pa.pos[detail::kPad * j + r];
+    F->resize(3 * s.points());
+    for (int i = 0; i < s.points(); ++i)
+      for (int r = 0; r < 3; ++r) (*F)[3 * i + r] = pa.pos[detail::kPad * s.point_joints[i] + r];
   }
 }
 
 Eigen::MatrixXd jacobian(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta) {
-  Eigen::MatrixXd J(3 * s.joints(), s.dofs);
+  Eigen::MatrixXd J(3 * s.points(), s.dofs);
   jacobian(s, theta, J);
   return J;
 }
 
 Eigen::MatrixXd metric_tensor(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& theta) {
   Eigen::MatrixXd& J = jacobian_scratch;
-  J.resize(3 * s.joints(), s.dofs);
+  J.resize(3 * s.points(), s.dofs);
   jacobian(s, theta, J);
   // Lower triangle by a rank update, mirrored: G is symmetric bit-for-bit.
   Eigen::MatrixXd G = Eigen::MatrixXd::Zero(s.dofs, s.dofs);

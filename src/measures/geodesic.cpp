@@ -27,7 +27,7 @@ void measure_curve(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& curve
   if (curve.cols() != s.dofs)
     throw UsageError("curve has " + std::to_string(curve.cols()) + " angles per pose, the skeleton " +
                      std::to_string(s.dofs) + " dofs");
-  Eigen::VectorXd prev(3 * s.joints()), next(3 * s.joints());
+  Eigen::VectorXd prev(3 * s.points()), next(3 * s.points());
   double l = 0, e = 0;
   for (Eigen::Index n = 0; n < curve.rows(); ++n) {
     forward_kinematics(s, curve.row(n).transpose(), next);
@@ -81,7 +81,7 @@ bool GeodesicOptions::IsValid(std::string* error) const {
 }
 
 double geodesic_step_flops(const Skeleton& s, const GeodesicOptions& options) {
-  const double d = s.dofs, m = 3.0 * s.joints(), N = options.segments;
+  const double d = s.dofs, m = 3.0 * s.points(), N = options.segments;
   return 2 * (N + 1) * m * d * d + (N - 1) * d * d * d;
 }
 
@@ -190,7 +190,7 @@ Geodesic solve(const Skeleton& s, const Eigen::Ref<const Eigen::VectorXd>& a_in,
   // The solvers' memory, bounded above (limits.hpp): the Jacobians of every pose
   // (3·joints × dofs each) and five dofs × dofs blocks per interior pose (one
   // chain holding every dof; the root splits real skeletons into smaller ones).
-  const double d = s.dofs, m = 3.0 * s.joints();
+  const double d = s.dofs, m = 3.0 * s.points();
   check_memory(8.0 * ((N + 1) * m * d + 5.0 * (N - 1) * d * d),
                "the geodesic of " + std::to_string(N) + " segments on " + std::to_string(s.dofs) + " dofs",
                s.source);

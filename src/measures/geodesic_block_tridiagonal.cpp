@@ -52,7 +52,7 @@ class Solver {
  public:
   explicit Solver(const GeodesicProblem& p)
       : p_(p), s_(p.skeleton), X_(p.curve), N_(static_cast<int>(p.curve.rows()) - 1), K_(N_ - 1),
-        m_(3 * s_.joints()), newton_(p.options.exact_hessian), bounded_(p.lower != nullptr),
+        m_(3 * s_.points()), newton_(p.options.exact_hessian), bounded_(p.lower != nullptr),
         regularized_(p.regularization > 0), eps_(p.regularization), curvature_(s_) {
     comps_ = split_at_root(s_);
     for (Component& c : comps_) {

@@ -24,7 +24,7 @@ class PoseCache final : public ceres::EvaluationCallback {
  public:
   PoseCache(const Skeleton& s, RowMatrixXd& curve, const Eigen::VectorXd& F0, const Eigen::VectorXd& FN)
       : s_(s), curve_(curve) {
-    const int N = static_cast<int>(curve.rows()) - 1, m = 3 * s.joints();
+    const int N = static_cast<int>(curve.rows()) - 1, m = 3 * s.points();
     F.assign(N + 1, Eigen::VectorXd(m));
     J.assign(N + 1, Eigen::MatrixXd(m, s.dofs));
     F[0] = F0;

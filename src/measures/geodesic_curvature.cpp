@@ -43,16 +43,23 @@ void CurvatureTerm::compute(const Eigen::Ref<const Eigen::VectorXd>& theta, cons
     }
     R_[b] = T * B.C.transpose();
   }
-  // Subtree sums, children before parents.
+  // Subtree sums, children before parents; F and w hold points, and a joint that
+  // is no point of its own (skeleton.hpp) has no entry of w.
   for (int b = 0; b < s.num_bones(); ++b) {
-    const Eigen::Vector3d p = F.segment<3>(3 * (b + 1)), wj = w.segment<3>(3 * (b + 1));
+    if (!s.is_point(b + 1)) {
+      P_[b].setZero();
+      W_[b].setZero();
+      continue;
+    }
+    const int i = 3 * s.joint_point[b + 1];
+    const Eigen::Vector3d p = F.segment<3>(i), wj = w.segment<3>(i);
     P_[b] = p * wj.transpose();
     W_[b] = wj;
   }
   for (auto it = s.order.rbegin(); it != s.order.rend(); ++it) {
     const int b = *it, parent = s.bones[b].parent;
     // The pivot: the parent's end, moved by the placement (BVH: the joint itself).
-    Eigen::Vector3d o = F.segment<3>(3 * (parent + 1));
+    Eigen::Vector3d o = F.segment<3>(3 * s.joint_point[parent + 1]);
     if (kp.bones[b].has_offset)
       o += parent < 0 ? s.bones[b].offset : Eigen::Vector3d(R_[parent] * s.bones[parent].C * s.bones[b].offset);
     Eigen::Matrix3d M = P_[b] - o * W_[b].transpose();

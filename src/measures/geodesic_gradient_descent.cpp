@@ -34,7 +34,7 @@ class GradientDescent {
  public:
   explicit GradientDescent(const GeodesicProblem& p)
       : p_(p), s_(p.skeleton), X_(p.curve), N_(static_cast<int>(p.curve.rows()) - 1), eps_(p.regularization) {
-    const int m = 3 * s_.joints();
+    const int m = 3 * s_.points();
     F_.assign(N_ + 1, Eigen::VectorXd(m));
     Fc_.assign(N_ + 1, Eigen::VectorXd(m));
     F_[0] = Fc_[0] = p.F0;

@@ -23,15 +23,19 @@ LinePlan make_line_plan(const Skeleton& s) {
   p.skeleton = s;
   p.dofs = s.dofs;
   p.joints = s.joints();
+  p.all_points = s.points() == s.joints();
+  p.point.resize(p.joints);
+  for (int j = 0; j < p.joints; ++j) p.point[j] = s.is_point(j);
   p.fixed_pos.assign(3 * static_cast<std::size_t>(p.joints), 0.0);
-  // Constant joints do not depend on θ: F(0) places them with the pass's own bits.
+  // Constant joints do not depend on θ: F(0) places them with the pass's own bits
+  // (a joint that is no point of its own sits at its point's place).
   const Eigen::VectorXd F0 = forward_kinematics(s, Eigen::VectorXd::Zero(s.dofs));
   for (int b : plan(s).breadth_order) {
     if (!constant_bone(s, b)) {
-      p.moving.push_back(b + 1);
+      if (p.point[b + 1]) p.moving.push_back(b + 1);
       continue;
     }
-    for (int r = 0; r < 3; ++r) p.fixed_pos[3 * (b + 1) + r] = F0[3 * (b + 1) + r];
+    for (int r = 0; r < 3; ++r) p.fixed_pos[3 * (b + 1) + r] = F0[3 * s.joint_point[b + 1] + r];
   }
   return p;
 }
@@ -55,7 +59,7 @@ LineFlops line_flops(const LinePlan& p) {
       if (!L.fixed_parent && !L.K_identity) f.point += 3 * (op + 2 * fma);
     }
     f.point += 3 * 3 * fma;     // p = s + Q·offset
-    f.point += 3 * (op + fma);  // segment: difference, squared sum
+    if (p.point[b + 1]) f.point += 3 * (op + fma);  // segment: difference, squared sum
   }
   f.point += 2 * op + op;       // x + y + z, √, running sum
   // Per dof: end − start, ·(1/N), sincos (reduction 4 FMA + 2 ops, kernels 12 FMA + 8 ops).
@@ -69,13 +73,16 @@ namespace {
 using P3 = lanes::Col<vd>;  // a 3-vector of W poses
 
 // One interior point: forward kinematics of the lanes' θ (sin s, cos c per dof)
-// into pos, returning Σ over the moving joints of ‖pos − prev‖² per lane. One
+// into pos, returning Σ over the moving points of ‖pos − prev‖² per lane. One
 // copy of this code computes every F (ends and interior points), so equal poses
-// give equal bits.
-[[gnu::noinline]] vd line_point(const LinePlan& p, const vd* __restrict s, const vd* __restrict c,
-                                P3* __restrict frames, P3* __restrict pos, const P3* __restrict prev) {
+// give equal bits. kAllPoints: every joint is a point (ASF), none is left out.
+template <bool kAllPoints>
+[[gnu::noinline]] vd line_point_pass(const LinePlan& p, const vd* __restrict s, const vd* __restrict c,
+                                     P3* __restrict frames, P3* __restrict pos, const P3* __restrict prev) {
   vd sx = splat(0.0), sy = splat(0.0), sz = splat(0.0);
   fk_pass<vd, false, false, true>(p.skeleton, s, c, frames, pos, nullptr, nullptr, [&](int j, const P3& P) {
+    if constexpr (!kAllPoints)
+      if (!p.point[j]) return;
     const P3& Pp = prev[j];
     const vd dx = P.r[0] - Pp.r[0], dy = P.r[1] - Pp.r[1], dz = P.r[2] - Pp.r[2];
     sx = dx * dx + sx;
@@ -83,6 +90,11 @@ using P3 = lanes::Col<vd>;  // a 3-vector of W poses
     sz = dz * dz + sz;
   });
   return sz + (sy + sx);
+}
+
+inline vd line_point(const LinePlan& p, const vd* s, const vd* c, P3* frames, P3* pos, const P3* prev) {
+  return p.all_points ? line_point_pass<true>(p, s, c, frames, pos, prev)
+                      : line_point_pass<false>(p, s, c, frames, pos, prev);
 }
 
 constexpr int kAnchor = 16;  // interior points between fresh sincos evaluations

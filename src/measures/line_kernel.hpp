@@ -27,13 +27,16 @@
 
 namespace posegeo::detail {
 
-// The straight-line kernel's view of a model: the joints that move (the others,
-// and the root, are placed once) and where the constant ones are.
+// The straight-line kernel's view of a model: the points that move (the other
+// joints, and the root, are placed once or repeat a point) and where the constant
+// joints are.
 struct LinePlan {
   Skeleton skeleton;              // the model the forward-kinematics pass runs on
   int dofs = 0;
   int joints = 0;
-  std::vector<int> moving;        // joints whose position varies, in the pass's order
+  bool all_points = true;         // every joint is a point of F (ASF): no joint to leave out of the sums
+  std::vector<unsigned char> point;  // per joint: a point of F (the others repeat an earlier joint's place)
+  std::vector<int> moving;        // points whose position varies, in the pass's order
   std::vector<double> fixed_pos;  // joints × 3: positions of the constant joints (0 for the others)
 };
 

@@ -35,8 +35,8 @@ double position_distance(const Skeleton& s, PoseRef_ a, PoseRef_ b) {
   detail::check_pose(s, a, "pose a");
   detail::check_pose(s, b, "pose b");
   Scratch& w = scratch();
-  w.fa.resize(3 * s.joints());
-  w.fb.resize(3 * s.joints());
+  w.fa.resize(3 * s.points());
+  w.fb.resize(3 * s.points());
   forward_kinematics(s, a, w.fa);
   forward_kinematics(s, b, w.fb);
   return (w.fa - w.fb).norm();
@@ -52,8 +52,8 @@ double spheres_distance(const Skeleton& s, PoseRef_ a, PoseRef_ b) {
   bone_directions(s, b, w.ub);
   double sum = 0;
   for (int k = 0; k < s.num_bones(); ++k) {
-    const double l = s.bones[k].length;
-    if (!(l > 0)) continue;  // a zero-length bone has no sphere
+    const double l = s.sphere_lengths[k];
+    if (!(l > 0)) continue;  // no sphere, or one counted at another bone (skeleton.hpp)
     const Eigen::Vector3d u = w.ua.col(k), v = w.ub.col(k);
     if (u == v) continue;  // exactly 0, whatever contraction does to u × u
     // atan2 of |u×v| and u·v: accurate at 0 and π, and blind to |d_b| ≠ 1.
@@ -68,7 +68,7 @@ double geodesic_approx_distance(const Skeleton& s, PoseRef_ a, PoseRef_ b, PoseR
   detail::check_segments(segments);
   detail::check_pose(s, a, "pose a");
   detail::check_pose(s, b, "pose b");
-  const int m = 3 * s.joints();
+  const int m = 3 * s.points();
   if (Fa.size() != m || Fb.size() != m)
     throw UsageError("F has " + std::to_string(Fa.size()) + " and " + std::to_string(Fb.size()) +
                      " numbers, the skeleton " + std::to_string(m));
@@ -98,8 +98,8 @@ double geodesic_approx_distance(const Skeleton& s, PoseRef_ a, PoseRef_ b, int s
   detail::check_pose(s, b, "pose b");
   // Own buffers for the ends: the overload above uses the scratch ones.
   thread_local Eigen::VectorXd Fa, Fb;
-  Fa.resize(3 * s.joints());
-  Fb.resize(3 * s.joints());
+  Fa.resize(3 * s.points());
+  Fb.resize(3 * s.points());
   forward_kinematics(s, a, Fa);
   forward_kinematics(s, b, Fb);
   return geodesic_approx_distance(s, a, b, Fa, Fb, segments);

@@ -38,7 +38,7 @@ void compute(const Skeleton& s, const detail::Rows& a, const detail::Rows* b, Ei
     case Metric::Angle: detail::euclidean_distances(a, b, run); return;
     case Metric::Position: {
       // F of every pose, once (in reused scratch memory).
-      const int m = 3 * s.joints();
+      const int m = 3 * s.points();
       detail::ScratchBuffer fa(a.rows() * m), fb(b ? b->rows() * m : 0);
       Eigen::Map<RowMatrixXd> Fa(fa.data(), a.rows(), m), Fb(fb.data(), b ? b->rows() : 0, m);
       forward_kinematics_batch(s, a, Fa);

@@ -87,7 +87,7 @@ void spheres_distances(const Skeleton& s, const Rows& a, const Rows* b, const Ke
 
   Tables t;
   for (int bone = 0; bone < s.num_bones(); ++bone) {
-    if (!(s.bones[bone].length > 0)) continue;
+    if (!(s.sphere_lengths[bone] > 0)) continue;
     // A bone pointing the same way in every pose adds exact zeros.
     bool varies = false;
     const double* first = ua.data() + 3 * bone;
@@ -96,7 +96,7 @@ void spheres_distances(const Skeleton& s, const Rows& a, const Rows* b, const Ke
         for (int e = 0; e < 3; ++e) varies |= (*u)[i * stride + 3 * bone + e] != first[e];
     if (!varies) continue;
     t.bones.push_back(bone);
-    t.weight.push_back(2 * s.bones[bone].length);
+    t.weight.push_back(2 * s.sphere_lengths[bone]);
   }
   const int nb = static_cast<int>(t.bones.size());
   t.lanes_ld = round_up(sh.rows, kTile);

@@ -72,7 +72,7 @@ RowMatrixXd bound_features(const Skeleton& s, Metric m, const Eigen::Ref<const R
     case Metric::Position:
     case Metric::GeodesicApprox:
     case Metric::Geodesic: {
-      RowMatrixXd F(thetas.rows(), 3 * s.joints());
+      RowMatrixXd F(thetas.rows(), 3 * s.points());
       forward_kinematics_batch(s, thetas, F);
       return F;
     }
@@ -83,7 +83,7 @@ RowMatrixXd bound_features(const Skeleton& s, Metric m, const Eigen::Ref<const R
       for (Eigen::Index i = 0; i < thetas.rows(); ++i) {
         bone_directions(s, thetas.row(i).transpose(), u);
         for (int b = 0; b < nb; ++b) {
-          const double len = s.bones[b].length, norm = u.col(b).norm();
+          const double len = s.sphere_lengths[b], norm = u.col(b).norm();
           if (len > 0 && norm > 0) U.row(i).segment<3>(3 * b) = (len / norm) * u.col(b).transpose();
         }
       }

@@ -45,9 +45,10 @@ std::string page_missing_message() {
 }
 
 Json skeleton_json(const Skeleton& s) {
+  // The points of F, each with the point its parent joint sits at.
   Json parents = Json::array({-1});
-  for (const Bone& b : s.bones) parents.push_back(b.parent + 1);
-  return {{"joints", s.joint_names()}, {"parents", std::move(parents)}, {"length_unit", s.length_unit}};
+  for (int i = 1; i < s.points(); ++i) parents.push_back(s.joint_point[s.bones[s.point_joints[i] - 1].parent + 1]);
+  return {{"joints", s.point_names()}, {"parents", std::move(parents)}, {"length_unit", s.length_unit}};
 }
 
 Json positions_json(const Eigen::Ref<const RowMatrixXd>& F) {
@@ -58,14 +59,14 @@ Json positions_json(const Eigen::Ref<const RowMatrixXd>& F) {
 }
 
 RowMatrixXd global_positions(const Skeleton& s, const Motion& m) {
-  RowMatrixXd F(m.frames(), 3 * s.joints());
+  RowMatrixXd F(m.frames(), 3 * s.points());
   for (int f = 0; f < m.frames(); ++f)
     F.row(f) = forward_kinematics_global(s, m.theta.row(f).transpose(), m.root.row(f).transpose()).transpose();
   return F;
 }
 
 RowMatrixXd pose_positions(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas) {
-  RowMatrixXd F(thetas.rows(), 3 * s.joints());
+  RowMatrixXd F(thetas.rows(), 3 * s.points());
   if (thetas.rows() > 0) forward_kinematics_batch(s, thetas, F);
   return F;
 }

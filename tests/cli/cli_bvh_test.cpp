@@ -44,6 +44,10 @@ TEST_F(CliBvh, InfoCountsJointsBonesAndDofsOfTheModel) {
   EXPECT_EQ(j["skeleton"]["bones"], b.num_joints() - 1);
   EXPECT_EQ(j["skeleton"]["dofs"], b.rotation_dofs());
   EXPECT_EQ(j["skeleton"]["format"], "bvh");
+  // F's points: Neck, LeftCollar and RightCollar hang at one OFFSET from Chest2 (one place).
+  EXPECT_EQ(j["skeleton"]["points"], b.num_joints() - 2);
+  ASSERT_EQ(j["skeleton"]["point_names"].size(), b.num_joints() - 2);
+  EXPECT_EQ(j["skeleton"]["point_names"][0], b.joints[0].name);
   EXPECT_EQ(j["motion"]["frames"], b.frames());
   EXPECT_DOUBLE_EQ(j["motion"]["fps"].get<double>(), 1.0 / b.frame_time);
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "posegeo/error.hpp"
+#include "posegeo/io/asf.hpp"
 #include "posegeo/io/bvh.hpp"
 #include "posegeo/kinematics.hpp"
 
@@ -43,8 +44,12 @@ TEST(BvhModel, GlobalFkIsTheFilesOwnJointPositions) {
       const auto P = bvh.positions(f);
       const Eigen::VectorXd F =
           forward_kinematics_global(s, m.theta.row(f).transpose(), m.root.row(f).transpose());
+      // Every joint of the file, the coincident ones too, is at its point of F.
       const Eigen::Map<const Eigen::VectorXd> ref(P.data(), P.size());
-      EXPECT_LT((F - ref).cwiseAbs().maxCoeff() / scale(ref), 1e-12) << path << " frame " << f;
+      double worst = 0;
+      for (int j = 0; j < s.joints(); ++j)
+        worst = std::max(worst, (F.segment<3>(3 * s.joint_point[j]) - ref.segment<3>(3 * j)).cwiseAbs().maxCoeff());
+      EXPECT_LT(worst / scale(ref), 1e-12) << path << " frame " << f;
     }
   }
 }
@@ -59,7 +64,7 @@ TEST(BvhModel, PoseOnlyIsTheGlobalPoseWithTheRootRemoved) {
     const Eigen::VectorXd F = forward_kinematics(s, m.theta.row(f).transpose());
     // G = p + R·F for one rigid motion (p, R): the root's position, and R from
     // the least-squares fit of the two point sets (Kabsch).
-    const int n = s.joints();
+    const int n = s.points();
     Eigen::Matrix3Xd A(3, n), B(3, n);
     for (int j = 0; j < n; ++j) {
       A.col(j) = F.segment<3>(3 * j);
@@ -87,7 +92,7 @@ TEST(BvhModel, JacobianMatchesCentralDifferences) {
     Eigen::VectorXd theta = m.theta.row(0).transpose();
     for (int k = 0; k < theta.size(); ++k) theta[k] += u(rng);
     Eigen::VectorXd F;
-    Eigen::MatrixXd J(3 * s.joints(), s.dofs);
+    Eigen::MatrixXd J(3 * s.points(), s.dofs);
     jacobian(s, theta, J, &F);
     const double h = 1e-6;
     double worst = 0;
@@ -108,7 +113,7 @@ TEST(BvhModel, BatchEqualsSinglePoseBitForBit) {
     const BvhMotion bvh = read_bvh(path);
     const Skeleton s = bvh_skeleton(bvh);
     const Motion m = bvh_motion(bvh, s);
-    RowMatrixXd out(m.frames(), 3 * s.joints());
+    RowMatrixXd out(m.frames(), 3 * s.points());
     forward_kinematics_batch(s, m.theta, out);
     for (int f = 0; f < m.frames(); ++f)
       ASSERT_EQ((out.row(f).transpose() - forward_kinematics(s, m.theta.row(f).transpose())).cwiseAbs().maxCoeff(),
@@ -127,12 +132,54 @@ TEST(BvhModel, BoneDirectionsAreTheSegmentsFromTheParentJoint) {
     Eigen::Matrix3Xd u(3, s.num_bones());
     bone_directions(s, theta, u);
     for (int b = 0; b < s.num_bones(); ++b) {
-      const Eigen::Vector3d seg = F.segment<3>(3 * (b + 1)) - F.segment<3>(3 * (s.bones[b].parent + 1));
+      const Eigen::Vector3d seg =
+          F.segment<3>(3 * s.joint_point[b + 1]) - F.segment<3>(3 * s.joint_point[s.bones[b].parent + 1]);
       if (s.bones[b].length == 0) continue;
       EXPECT_NEAR(seg.norm(), s.bones[b].length, 1e-9 * scale(F)) << path << " " << s.bones[b].name;
       EXPECT_LT((u.col(b) - seg / seg.norm()).norm(), 1e-9) << path << " " << s.bones[b].name;
     }
   }
+}
+
+TEST(BvhModel, FHasEachDistinctPlaceOnce) {
+  // Spine at OFFSET 0 (it turns, but sits on Hips), Neck's End Site at OFFSET 0, and LArm
+  // at Neck's OFFSET under the same Chest: three joints where earlier ones are.
+  const std::string text =
+      "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      "JOINT Spine\n{\nOFFSET 0 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "JOINT Chest\n{\nOFFSET 0 2 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "JOINT Neck\n{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation\nEnd Site\n{\nOFFSET 0 0 0\n}\n}\n"
+      "JOINT LArm\n{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation\nEnd Site\n{\nOFFSET 1 0 0\n}\n}\n}\n}\n"
+      "JOINT Leg\n{\nOFFSET 1 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\nEnd Site\n{\nOFFSET 0 -2 0\n}\n}\n}\n"
+      "MOTION\nFrames: 2\nFrame Time: 0.1\n"
+      "0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n"
+      "1 2 3 10 20 30 40 -50 60 -70 80 15 25 -35 45 55 65 75 -85 95 5\n";
+  const BvhMotion bvh = parse_bvh(text, "points.bvh");
+  const Skeleton s = bvh_skeleton(bvh);
+  const Motion m = bvh_motion(bvh, s);
+  ASSERT_EQ(s.joints(), 9);
+  EXPECT_EQ(s.point_joints, (std::vector<int>{0, 2, 3, 6, 7, 8}));
+  EXPECT_EQ(s.joint_point, (std::vector<int>{0, 0, 1, 2, 2, 2, 3, 4, 5}));
+  EXPECT_EQ(s.point_names(), (std::vector<std::string>{"Hips", "Chest", "Neck", s.joint_names()[6], "Leg",
+                                                       s.joint_names()[8]}));
+  // Spheres: one per segment of its own (Chest's segment is Neck's, not LArm's too).
+  EXPECT_EQ(s.sphere_lengths, (std::vector<double>{0, 2, 1, 0, 0, 1, 1, 2}));
+  // By evaluation, in the file's own reading: every joint is at its point, and the
+  // points are distinct (Spine's turn moves Chest, though Spine sits on Hips).
+  const auto P = bvh.positions(1);
+  const Eigen::VectorXd F = forward_kinematics_global(s, m.theta.row(1).transpose(), m.root.row(1).transpose());
+  ASSERT_EQ(F.size(), 3 * 6);
+  for (int j = 0; j < s.joints(); ++j)
+    EXPECT_LT((F.segment<3>(3 * s.joint_point[j]) - P.row(j).transpose()).norm(), 1e-12) << j;
+  for (int a = 0; a < s.points(); ++a)
+    for (int b = 0; b < a; ++b) EXPECT_GT((F.segment<3>(3 * a) - F.segment<3>(3 * b)).norm(), 0.1) << a << " " << b;
+}
+
+TEST(BvhModel, AsfModelsKeepOnePointPerJoint) {
+  const Skeleton s = read_asf((fs::path(POSEGEO_TEST_DATA) / "mini.asf").string());
+  ASSERT_EQ(s.points(), s.joints());
+  for (int j = 0; j < s.joints(); ++j) EXPECT_EQ(s.point_joints[j], j);
+  for (int b = 0; b < s.num_bones(); ++b) EXPECT_EQ(s.sphere_lengths[b], s.bones[b].length);
 }
 
 TEST(BvhModel, ConstantPositionChannelsJoinTheOffsetAndVaryingOnesAreRefused) {

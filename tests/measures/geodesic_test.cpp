@@ -284,7 +284,7 @@ TEST(GeodesicCurvature, MatchesFiniteDifferencesOfTheJacobian) {
   std::normal_distribution<double> gauss;
   for (int i : {0, 123, 400}) {
     Eigen::VectorXd theta = frame(t, i);
-    Eigen::VectorXd w(3 * s.joints());
+    Eigen::VectorXd w(3 * s.points());
     for (auto& x : w) x = gauss(rng);
     const Eigen::MatrixXd S = expect_curvature_is_the_derivative_of_jtw(s, theta, w, i);
     EXPECT_LT((S - S.transpose()).norm(), 1e-15 * (1 + S.norm()));
@@ -301,7 +301,7 @@ TEST(GeodesicCurvature, MatchesFiniteDifferencesOnABvhModel) {
   std::normal_distribution<double> gauss;
   for (int i : {0, 50}) {
     const Eigen::VectorXd theta = m.theta.row(i).transpose();
-    Eigen::VectorXd w(3 * s.joints());
+    Eigen::VectorXd w(3 * s.points());
     for (auto& x : w) x = gauss(rng);
     expect_curvature_is_the_derivative_of_jtw(s, theta, w, i);
   }

@@ -16,6 +16,10 @@ Non-root position channels are evaluated frame by frame as the formula says; the
 function `varying_position_channels` lists those that vary over the frames (the
 kinematic model refuses those).
 
+F(θ) holds each distinct place once (conventions.md): `distinct_points` finds them
+by evaluation, not from the hierarchy's structure: a joint that lands on an earlier
+joint in random poses of the file's own rig is where that one is for every θ.
+
 Run as a script it prints one frame:  bvh_reference.py FILE.bvh [FRAME] [--global]
 """
 
@@ -139,6 +143,26 @@ def positions(bvh: Bvh, frame: int, pose_only: bool = True) -> np.ndarray:
             R[k] = R[j.parent] @ r
             p[k] = p[j.parent] + R[j.parent] @ t
     return p
+
+
+def distinct_points(bvh: Bvh, poses: int = 4, seed: int = 1) -> list:
+    """Indices of the joints that are points of F: each joint unless, in `poses` random
+    poses (every rotation channel uniform in [-180, 180) degrees, position channels as in
+    frame 0), it lies on an earlier joint (to 1e-12 of the rig's size) in all of them."""
+    rng = np.random.default_rng(seed)
+    rot = np.array([c.endswith("rotation") for j in bvh.joints for c in j.channels], bool)
+    P = []
+    for _ in range(poses):
+        row = bvh.values[0].copy()
+        row[rot] = rng.uniform(-180, 180, int(rot.sum()))
+        P.append(positions(Bvh(bvh.joints, bvh.frame_time, row[None, :]), 0))
+    P = np.stack(P)  # poses x joints x 3
+    tol = 1e-12 * max(1.0, float(np.abs(P).max()))
+    keep = []
+    for k in range(P.shape[1]):
+        if not any(np.abs(P[:, k] - P[:, i]).max() <= tol for i in keep):
+            keep.append(k)
+    return keep
 
 
 def varying_position_channels(bvh: Bvh) -> list:

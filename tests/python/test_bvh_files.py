@@ -54,15 +54,17 @@ def fk_json(cli, path, frames, *extra):
 
 
 def check_against_reference(b, j, frames, pose_only, what):
-    names = [jt.name for jt in b.joints]
+    # F's points: each distinct place once, under the first joint there (conventions.md).
+    points = ref.distinct_points(b)
+    names = [b.joints[k].name for k in points]
     got_names = j["joints"]
-    assert len(got_names) == len(names), f"{what}: {len(got_names)} joints, the file has {len(names)} (End Sites included)"
-    for jt, g in zip(b.joints, got_names):
-        if not jt.end_site:  # End Site names are a naming choice; joints keep the file's names
-            assert g == jt.name, what
+    assert len(got_names) == len(names), f"{what}: {len(got_names)} points, the file has {len(names)} distinct places"
+    for k, g in zip(points, got_names):
+        if not b.joints[k].end_site:  # End Site names are a naming choice; joints keep the file's names
+            assert g == b.joints[k].name, what
     assert [fr["index"] for fr in j["frames"]] == frames, what
     for fr in j["frames"]:
-        want = ref.positions(b, fr["index"], pose_only=pose_only)
+        want = ref.positions(b, fr["index"], pose_only=pose_only)[points]
         got = np.asarray(fr["positions"], float)
         assert got.shape == want.shape, what
         scale = max(1.0, float(np.abs(want).max()))
@@ -98,6 +100,18 @@ def test_real_files_have_what_they_are_here_for():
     assert orders["pymo_meredith_walk.bvh"] == {("X", "Y", "Z")}
     assert ref.parse(DATA / "bvh" / "threejs_pirouette.bvh").joints[0].channels == ["Zrotation", "Yrotation", "Xrotation"]
     assert np.any(ref.parse(DATA / "bvh" / "pymo_meredith_walk.bvh").joints[0].offset != 0)
+
+
+def test_distinct_points_of_the_files():
+    # Counted by hand from the hierarchies: mixamo's three End Sites at OFFSET 0 (HeadTop_End,
+    # LeftEye, RightEye) sit on their joints; mocapbank's Chest2 holds Neck, LeftCollar and
+    # RightCollar at one OFFSET; pymo's two thumbs and hand End Sites are at OFFSET 0 and its
+    # shoulders share one OFFSET under Spine; three.js's are all distinct.
+    want = {"mixamo_freebvh.bvh": (70, 67), "mocapbank_walk.bvh": (24, 22), "pymo_meredith_walk.bvh": (30, 25),
+            "threejs_pirouette.bvh": (25, 25)}
+    for name, (joints, points) in want.items():
+        b = ref.parse(DATA / "bvh" / name)
+        assert (len(b.joints), len(ref.distinct_points(b))) == (joints, points), name
 
 
 @pytest.mark.parametrize("name", REAL + ["six_channel_constant.bvh"])
