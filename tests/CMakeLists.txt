@@ -42,6 +42,16 @@ if(EXISTS /usr/bin/python3)
     ENVIRONMENT "POSEGEO_CLI=$<TARGET_FILE:posegeo_cli>;PYTHONDONTWRITEBYTECODE=1" TIMEOUT 600)
 endif()
 
+# Journeys through the CLI (tests/journeys): a file posegeo writes measures like its
+# source. `ctest -L journeys`.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME journeys_written_files
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/journeys
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(journeys_written_files PROPERTIES LABELS journeys TIMEOUT 600
+    ENVIRONMENT "POSEGEO_CLI=$<TARGET_FILE:posegeo_cli>;PYTHONDONTWRITEBYTECODE=1")
+endif()
+
 # posegeo matrix/knn under mpirun (POSEGEO_MPI): the single process's bytes for 1-3
 # ranks on loopback, a bad file on one rank, a rank killed mid-run (tests/mpi). As
 # root, Open MPI wants the two OMPI_ALLOW_RUN_AS_ROOT variables. `ctest -L mpi`.
