@@ -189,6 +189,11 @@ inline void run_bvh_body(std::string_view data) {
   }
   require(model.joints() == b.num_joints(), "BVH model has another joint count than the file");
   require(model.dofs == b.rotation_dofs(), "BVH model has another dof count than the file's rotation channels");
+  // F's points: the root first, each joint at a point no later than itself.
+  require(model.points() >= 1 && model.points() <= model.joints() && model.point_joints[0] == 0,
+          "BVH model's points do not fit its joints");
+  for (int j = 0; j < model.joints(); ++j)
+    require(model.point_joints[model.joint_point[j]] <= j, "a BVH joint sits at a later joint's point");
   const Motion m = bvh_motion(b, model);
   require(m.frames() == b.frames() && m.dofs() == model.dofs, "BVH motion does not fit its model");
   const BvhMotion again = make_bvh(m, model);
