@@ -27,6 +27,7 @@
 #include "posegeo/geodesic.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
+#include "posegeo/io/bvh.hpp"
 #include "posegeo/io/npy.hpp"
 #include "posegeo/kinematics.hpp"
 #include "posegeo/measures.hpp"
@@ -256,6 +257,19 @@ TEST(Pairwise, MatchesScalarMeasuresOnRandomPoses) {
     expect_matches_scalar(*s, Metric::GeodesicApprox, t, 1, 1e-12);
     expect_matches_scalar(*s, Metric::GeodesicApprox, t, 3, 1e-12);
     expect_matches_scalar(*s, Metric::GeodesicApprox, t, 37, 1e-12);
+  }
+}
+
+TEST(Pairwise, MatchesScalarMeasuresOnBvhModelsWithCoincidentJoints) {
+  // The matrix kernels (line kernel, spheres tiles, batch F) leave out the joints that
+  // are no points of their own exactly as the single-pair measures do.
+  for (const char* f : {"mocapbank_walk.bvh", "mixamo_freebvh.bvh", "pymo_meredith_walk.bvh"}) {
+    const BvhMotion bvh = read_bvh(std::string(POSEGEO_TEST_DATA) + "/bvh/" + f);
+    const Skeleton s = bvh_skeleton(bvh);
+    ASSERT_LT(s.points(), s.joints()) << f;
+    const RowMatrixXd t = random_poses(s, 19, 5, M_PI);
+    for (Metric m : kFast) expect_matches_scalar(s, m, t, 10, 1e-12);
+    expect_matches_scalar(s, Metric::GeodesicApprox, t, 3, 1e-12);
   }
 }
 
