@@ -74,7 +74,7 @@ void run_motion(const ViewArgs& a) {
     const Motion& m = loader.motion(path);
     const std::vector<int> idx = sel.apply(m.frames(), m.fps, path);
     frames += static_cast<long>(idx.size());
-    coordinates += static_cast<double>(idx.size()) * 3 * s.joints();
+    coordinates += static_cast<double>(idx.size()) * 3 * s.points();
     view::check_page_memory(coordinates, "the page of " + std::to_string(frames) + " frames", path,
                             "or keep fewer frames with --stride K");
     const double step = a.stride > 0 ? static_cast<double>(a.stride) : 1.0;
@@ -94,7 +94,7 @@ void run_between(const ViewArgs& a) {
   const Eigen::VectorXd p = loader.pose(a.inputs[0]), q = loader.pose(a.inputs[1]);
   view::BetweenOptions o;
   static_cast<MeasureSpec&>(o) = geodesic_spec(a.measure);
-  view::check_page_memory(2.0 * (o.segments + 1) * 3 * s.joints(),
+  view::check_page_memory(2.0 * (o.segments + 1) * 3 * s.points(),
                           "the page of two curves of " + std::to_string(o.segments) + " segments", s.source,
                           "or use fewer --segments");
   view::Json data = view::between_scene(s, p, q, base_name(a.inputs[0]), base_name(a.inputs[1]), o);
@@ -116,7 +116,7 @@ void run_embedding(const ViewArgs& a) {
     g.label = base_name(path);
     const std::vector<int> idx = sel.apply(m.frames(), m.fps, path);
     // The same count as `matrix`'s (and MDS's copies), before any matrix is built.
-    view::check_embedding_memory(static_cast<double>(n) + static_cast<double>(idx.size()), s.joints(), path,
+    view::check_embedding_memory(static_cast<double>(n) + static_cast<double>(idx.size()), s.points(), path,
                                  "or keep fewer frames with --fps F or --stride K");
     g.thetas.resize(static_cast<long>(idx.size()), s.dofs);
     for (std::size_t i = 0; i < idx.size(); ++i) {
@@ -178,7 +178,7 @@ void run_neighbours(const ViewArgs& a) {
   const Skeleton& s = loader.model(k.rows.front().file);
   const std::vector<long> shown = parse_show(a.show, q, a.max_queries);
   view::check_page_memory(static_cast<double>(shown.size()) * static_cast<double>(k.indices.cols() + 1) * 3 *
-                              s.joints(),
+                              s.points(),
                           "the page of " + std::to_string(shown.size()) + " queries and their neighbours",
                           a.knn + ".indices.npy", "or show fewer queries with --show or --max-queries");
   RowMatrixXd query_thetas;

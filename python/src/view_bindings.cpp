@@ -64,7 +64,7 @@ std::string view_page(const std::string& scene, const std::filesystem::path& out
       if (m.dofs() != s.dofs) throw UsageError("view: motion " + std::to_string(i) + " does not fit the skeleton");
       const std::vector<int> idx = every.apply(m.frames(), m.fps, m.source);
       frames += static_cast<long>(idx.size());
-      coordinates += static_cast<double>(idx.size()) * 3 * s.joints();
+      coordinates += static_cast<double>(idx.size()) * 3 * s.points();
       view::check_page_memory(coordinates, "the page of " + std::to_string(frames) + " frames", file_of(m, i),
                               "or keep fewer frames with stride=K");
       actors.push_back({label_of(labels, i, m), m.fps / step, view::skeleton_json(s),
@@ -74,7 +74,7 @@ std::string view_page(const std::string& scene, const std::filesystem::path& out
   } else if (scene == "between") {
     if (a.is_none() || b.is_none()) throw UsageError("view('between'): give the two poses a=θ₁, b=θ₂");
     const CArray ca = py::cast<CArray>(a), cb = py::cast<CArray>(b);
-    view::check_page_memory(2.0 * (segments + 1) * 3 * s.joints(),
+    view::check_page_memory(2.0 * (segments + 1) * 3 * s.points(),
                             "the page of two curves of " + std::to_string(segments) + " segments", s.source,
                             "or use fewer segments=");
     view::BetweenOptions o;
@@ -92,7 +92,7 @@ std::string view_page(const std::string& scene, const std::filesystem::path& out
       g.label = label_of(labels, i, m);
       const std::vector<int> idx = every.apply(m.frames(), m.fps, m.source);
       n += static_cast<double>(idx.size());
-      view::check_embedding_memory(n, s.joints(), file_of(m, i), "or keep fewer frames with a larger stride=K");
+      view::check_embedding_memory(n, s.points(), file_of(m, i), "or keep fewer frames with a larger stride=K");
       g.thetas.resize(static_cast<long>(idx.size()), s.dofs);
       for (std::size_t k = 0; k < idx.size(); ++k) {
         g.thetas.row(static_cast<long>(k)) = m.theta.row(idx[k]);
@@ -107,7 +107,7 @@ std::string view_page(const std::string& scene, const std::filesystem::path& out
   } else if (scene == "neighbours") {
     if (!nn) throw UsageError("view('neighbours'): give knn=PREFIX (posegeo knn's output)");
     view::check_page_memory(static_cast<double>(nn->indices.rows()) * static_cast<double>(nn->indices.cols() + 1) * 3 *
-                                s.joints(),
+                                s.points(),
                             "the page of " + std::to_string(nn->indices.rows()) + " queries and their neighbours",
                             prefix + ".indices.npy", "or give knn files of fewer queries");
     // The rows' files through the one loading path onto this skeleton, any format (AMC, BVH).

@@ -73,9 +73,10 @@ void check_embedding_memory(double n, int joints, const std::string& file, const
 }
 
 Json skeleton_json(const Skeleton& s) {
+  // The points of F, each with the point its parent joint sits at.
   Json parents = Json::array({-1});
-  for (const Bone& b : s.bones) parents.push_back(b.parent + 1);
-  return {{"joints", s.joint_names()}, {"parents", std::move(parents)}, {"length_unit", s.length_unit}};
+  for (int i = 1; i < s.points(); ++i) parents.push_back(s.joint_point[s.bones[s.point_joints[i] - 1].parent + 1]);
+  return {{"joints", s.point_names()}, {"parents", std::move(parents)}, {"length_unit", s.length_unit}};
 }
 
 Json positions_json(const Eigen::Ref<const RowMatrixXd>& F) {
@@ -86,7 +87,7 @@ Json positions_json(const Eigen::Ref<const RowMatrixXd>& F) {
 }
 
 RowMatrixXd motion_positions(const Skeleton& s, const Motion& m, const std::vector<int>& frames, bool pose_only) {
-  RowMatrixXd F(static_cast<Eigen::Index>(frames.size()), 3 * s.joints());
+  RowMatrixXd F(static_cast<Eigen::Index>(frames.size()), 3 * s.points());
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const Eigen::VectorXd theta = m.theta.row(frames[i]).transpose();
     F.row(static_cast<Eigen::Index>(i)) =
@@ -98,7 +99,7 @@ RowMatrixXd motion_positions(const Skeleton& s, const Motion& m, const std::vect
 }
 
 RowMatrixXd pose_positions(const Skeleton& s, const Eigen::Ref<const RowMatrixXd>& thetas) {
-  RowMatrixXd F(thetas.rows(), 3 * s.joints());
+  RowMatrixXd F(thetas.rows(), 3 * s.points());
   if (thetas.rows() > 0) forward_kinematics_batch(s, thetas, F);
   return F;
 }

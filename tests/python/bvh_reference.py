@@ -23,6 +23,10 @@ skeleton's height (`height`, the largest side of the first frame's bounding box)
 which the kinematic model refuses; `ignore_positions=True` evaluates them at their
 first frame's value instead (--position-channels ignore).
 
+F(θ) holds each distinct place once (conventions.md): `distinct_points` finds them
+by evaluation, not from the hierarchy's structure: a joint that lands on an earlier
+joint in random poses of the file's own rig is where that one is for every θ.
+
 Run as a script it prints one frame:  bvh_reference.py FILE.bvh [FRAME] [--global]
 """
 
@@ -189,6 +193,27 @@ def height(bvh: Bvh) -> float:
         return 0.0
     P = positions(bvh, 0, pose_only=False)
     return float((P.max(axis=0) - P.min(axis=0)).max())
+
+
+def distinct_points(bvh: Bvh, poses: int = 4, seed: int = 1) -> list:
+    """Indices of the joints that are points of F: each joint from the root down (the frame
+    joints above it are none) unless, in `poses` random poses (every rotation channel uniform
+    in [-180, 180) degrees, position channels as in frame 0), it lies on an earlier joint (to
+    1e-12 of the rig's size) in all of them."""
+    rng = np.random.default_rng(seed)
+    rot = np.array([c.endswith("rotation") for j in bvh.joints for c in j.channels], bool)
+    P = []
+    for _ in range(poses):
+        row = bvh.values[0].copy()
+        row[rot] = rng.uniform(-180, 180, int(rot.sum()))
+        P.append(positions(Bvh(bvh.joints, bvh.frame_time, row[None, :]), 0))
+    P = np.stack(P)  # poses x joints x 3
+    tol = 1e-12 * max(1.0, float(np.abs(P).max()))
+    keep = []
+    for k in model_joints(bvh):
+        if not any(np.abs(P[:, k] - P[:, i]).max() <= tol for i in keep):
+            keep.append(k)
+    return keep
 
 
 def varying_position_channels(bvh: Bvh, tolerance: float = 1e-9) -> list:
