@@ -13,12 +13,12 @@
 #include <vector>
 
 #include "bench_data.hpp"
-#include "posegeo/geodesic.hpp"
+#include "posegeo/measures/geodesic.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
-#include "posegeo/kinematics.hpp"
-#include "posegeo/measures.hpp"
-#include "posegeo/pairwise.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
+#include "posegeo/measures/measures.hpp"
+#include "posegeo/measures/pairwise.hpp"
 
 namespace {
 

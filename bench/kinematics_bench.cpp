@@ -11,7 +11,7 @@
 #include "bench_data.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 
 namespace {
 

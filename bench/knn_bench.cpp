@@ -21,12 +21,12 @@
 #include <vector>
 
 #include "posegeo/dataset/data_path.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
-#include "posegeo/kinematics.hpp"
-#include "posegeo/knn.hpp"
-#include "posegeo/pairwise.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
+#include "posegeo/search/knn.hpp"
+#include "posegeo/measures/pairwise.hpp"
 
 #ifdef POSEGEO_HAVE_FAISS  // bench/CMakeLists.txt: when Debian's libfaiss-dev is installed
 #include <faiss/IndexFlat.h>

@@ -20,8 +20,9 @@ install(TARGETS ${_posegeo_install_libs} posegeo EXPORT posegeoTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT devel
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS posegeo_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+# The experiments' header (include/posegeo/experiments) is not installed: nor is their library.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/posegeo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        COMPONENT devel FILES_MATCHING PATTERN "*.hpp")
+        COMPONENT devel FILES_MATCHING PATTERN "*.hpp" PATTERN "experiments" EXCLUDE)
 install(EXPORT posegeoTargets NAMESPACE posegeo:: DESTINATION ${POSEGEO_INSTALL_CMAKEDIR} COMPONENT devel)
 
 set(POSEGEO_HAVE_SPECTRA ${spectra_FOUND})

@@ -17,11 +17,17 @@ function(run)
 endfunction()
 
 run(${CMAKE_COMMAND} --install ${BUILD} --prefix ${prefix})
-foreach(f bin/posegeo include/posegeo/skeleton.hpp include/posegeo/reproduce.hpp)
+foreach(f bin/posegeo include/posegeo/core/skeleton.hpp include/posegeo/skeleton.hpp include/posegeo/dataset/rows_tsv.hpp)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "not installed: ${f}")
   endif()
 endforeach()
+# Not part of the package: the experiments and the internal seams.
+file(GLOB_RECURSE private_installed ${prefix}/include/posegeo/experiments/* ${prefix}/lib*/libposegeo_experiments.a
+     ${prefix}/include/posegeo/*/kinematic_plan.hpp ${prefix}/include/posegeo/*/pairwise_blocks.hpp)
+if(private_installed)
+  message(FATAL_ERROR "installed but private: ${private_installed}")
+endif()
 # Public headers are self-contained and need no JSON library.
 file(GLOB_RECURSE headers ${prefix}/include/posegeo/*.hpp)
 foreach(h ${headers})

@@ -16,7 +16,7 @@
 #include "cluster_scores.hpp"
 #include "experiments.hpp"
 #include "posegeo/learn/cluster_accuracy.hpp"
-#include "posegeo/pairwise.hpp"
+#include "posegeo/measures/pairwise.hpp"
 
 namespace posegeo::experiments {
 

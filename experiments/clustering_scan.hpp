@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "posegeo/learn/medoid_shift.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::experiments {
 

@@ -7,8 +7,8 @@
 #include <exception>
 #include <numeric>
 
-#include "posegeo/error.hpp"
-#include "posegeo/threads.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/core/threads.hpp"
 
 namespace posegeo::experiments {
 

@@ -12,11 +12,11 @@
 
 #include "posegeo/dataset/data_path.hpp"
 #include "posegeo/dataset/motion_loader.hpp"
-#include "posegeo/measures.hpp"
-#include "posegeo/motion.hpp"
-#include "posegeo/pairwise.hpp"
-#include "posegeo/reproduce.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/measures/measures.hpp"
+#include "posegeo/core/motion.hpp"
+#include "posegeo/measures/pairwise.hpp"
+#include "posegeo/experiments/reproduce.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::experiments {
 

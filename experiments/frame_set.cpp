@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include "posegeo/pairwise.hpp"
+#include "posegeo/measures/pairwise.hpp"
 #include "posegeo/dataset/pose_set.hpp"
 
 namespace posegeo::experiments {

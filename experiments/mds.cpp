@@ -7,7 +7,7 @@
 #include "experiments.hpp"
 #include "posegeo/learn/mds.hpp"
 #include "posegeo/learn/silhouette.hpp"
-#include "posegeo/pairwise.hpp"
+#include "posegeo/measures/pairwise.hpp"
 #include "posegeo/stats/mann_whitney.hpp"
 
 namespace posegeo::experiments {

@@ -11,8 +11,8 @@
 #include "posegeo/dataset/frame_selection.hpp"
 #include "experiments.hpp"
 #include "mean_pose.hpp"
-#include "posegeo/kinematics.hpp"
-#include "posegeo/measures.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
+#include "posegeo/measures/measures.hpp"
 
 namespace posegeo::experiments {
 

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "posegeo/motion.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/motion.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::experiments {
 

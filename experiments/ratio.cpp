@@ -7,9 +7,9 @@
 
 #include "experiments.hpp"
 #include "ratio_common.hpp"
-#include "posegeo/geodesic.hpp"
+#include "posegeo/measures/geodesic.hpp"
 #include "posegeo/io/npy.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 
 namespace posegeo::experiments {
 namespace {

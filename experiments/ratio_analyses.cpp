@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "experiments.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 #include "ratio_common.hpp"
 
 namespace posegeo::experiments {

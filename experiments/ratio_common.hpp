@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "context.hpp"
-#include "posegeo/geodesic.hpp"
+#include "posegeo/measures/geodesic.hpp"
 
 namespace posegeo::experiments {
 

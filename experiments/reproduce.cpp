@@ -1,15 +1,15 @@
 // posegeo::reproduce: runs every experiment in order, collects results.json,
 // draws the figures and writes the report.
-#include "posegeo/reproduce.hpp"
+#include "posegeo/experiments/reproduce.hpp"
 
 #include <chrono>
 #include <filesystem>
 #include <sstream>
 
 #include "experiments.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/text_file.hpp"
-#include "posegeo/measures.hpp"
+#include "posegeo/measures/measures.hpp"
 
 namespace posegeo {
 

@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "harness.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 
 namespace {
 

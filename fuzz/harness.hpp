@@ -14,14 +14,14 @@
 #include <string>
 #include <string_view>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/bvh.hpp"
-#include "posegeo/limits.hpp"
-#include "posegeo/motion.hpp"
-#include "posegeo/pose_ref.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/limits.hpp"
+#include "posegeo/core/motion.hpp"
+#include "posegeo/core/pose_ref.hpp"
+#include "posegeo/core/skeleton.hpp"
 #include "../src/core/utf8.hpp"
 
 namespace posegeo::fuzz {

@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "posegeo/knn.hpp"
-#include "posegeo/pairwise.hpp"
+#include "posegeo/search/knn.hpp"
+#include "posegeo/measures/pairwise.hpp"
 #ifdef POSEGEO_MPI
 #include "mpi_job.hpp"
 #endif

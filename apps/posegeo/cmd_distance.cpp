@@ -5,10 +5,10 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "measure_args.hpp"
-#include "posegeo/error.hpp"
-#include "posegeo/geodesic.hpp"
-#include "posegeo/measures.hpp"
-#include "posegeo/pose_ref.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/measures/geodesic.hpp"
+#include "posegeo/measures/measures.hpp"
+#include "posegeo/core/pose_ref.hpp"
 
 namespace posegeo::cli {
 

@@ -4,11 +4,11 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "measure_args.hpp"
-#include "posegeo/error.hpp"
-#include "posegeo/geodesic.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/measures/geodesic.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/bvh.hpp"
-#include "posegeo/pose_ref.hpp"
+#include "posegeo/core/pose_ref.hpp"
 
 namespace posegeo::cli {
 

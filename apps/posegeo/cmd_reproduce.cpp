@@ -6,7 +6,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "posegeo/dataset/data_path.hpp"
-#include "posegeo/reproduce.hpp"
+#include "posegeo/experiments/reproduce.hpp"
 
 namespace posegeo::cli {
 

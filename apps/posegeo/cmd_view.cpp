@@ -7,9 +7,9 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "measure_args.hpp"
-#include "posegeo/error.hpp"
-#include "posegeo/kinematics.hpp"
-#include "posegeo/pose_ref.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
+#include "posegeo/core/pose_ref.hpp"
 #include "view/view.hpp"  // the viewer layer's scene data is JSON: private (src/, posegeo_internal)
 
 namespace posegeo::cli {
@@ -20,9 +20,8 @@ struct ViewArgs {
   LoadArgs load;
   MeasureArgs measure;  // between, embedding
   std::string out, metric, knn, show, title;  // metric: neighbours' label
+  FrameArgs frames;  // motion, embedding: the shared --frames/--fps/--stride
   std::vector<std::string> inputs, queries;
-  double fps = 0;
-  long stride = 0;
   int threads = 0, max_queries = 50;
   bool pose_only = false, json = false;
 };
@@ -38,12 +37,7 @@ void check_out(const ViewArgs& a) {
   check_outputs({a.out}, inputs, a.load);
 }
 
-FrameSelection selection_of(const ViewArgs& a) {
-  FrameSelection sel;
-  set_rate(sel, a.fps > 0 ? std::optional<double>(a.fps) : std::nullopt,
-           a.stride > 0 ? std::optional<long>(a.stride) : std::nullopt);
-  return sel;
-}
+FrameSelection selection_of(const ViewArgs& a) { return frame_selection(a.frames); }
 
 void finish(const ViewArgs& a, view::Json& data, view::Json summary) {  // data by reference: no copy
   if (!a.title.empty()) data["title"] = a.title;
@@ -77,7 +71,8 @@ void run_motion(const ViewArgs& a) {
     coordinates += static_cast<double>(idx.size()) * 3 * s.points();
     view::check_page_memory(coordinates, "the page of " + std::to_string(frames) + " frames", path,
                             "or keep fewer frames with --stride K");
-    const double step = a.stride > 0 ? static_cast<double>(a.stride) : 1.0;
+    // Played at the rate of the frames kept (--fps and --stride keep evenly spaced ones).
+    const double step = idx.size() >= 2 ? static_cast<double>(idx[1] - idx[0]) : 1.0;
     actors.push_back({base_name(path), m.fps / step, view::skeleton_json(s),
                       view::motion_positions(s, m, idx, a.pose_only)});
   }
@@ -214,7 +209,7 @@ void add_view(CLI::App& app) {
     auto a = std::make_shared<ViewArgs>();
     auto* cmd = common(view->add_subcommand("motion", "Motions as animated skeletons"), a);
     cmd->add_option("motions", a->inputs, "Motion files (.amc, .amc.gz with an ASF; .bvh)")->required();
-    cmd->add_option("--stride", a->stride, "Keep every K-th frame")->check(CLI::PositiveNumber);
+    add_frame_options(cmd, a->frames);
     cmd->add_flag("--pose-only", a->pose_only, "Root at the origin, unrotated (default: global, as fk --global)");
     cmd->callback([a] { run_motion(*a); });
   }
@@ -230,12 +225,10 @@ void add_view(CLI::App& app) {
     auto* cmd = common(view->add_subcommand("embedding", "2-D classical MDS of frames under a measure"), a);
     cmd->add_option("motions", a->inputs, "Motion files (.amc, .amc.gz, .bvh)")->required();
     add_measure_options(cmd, a->measure, Metrics::One, "geodesic-approx");
-    cmd->add_option("--fps", a->fps, "Keep frames at this rate (source rate / F); default 12 unless --stride")
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--stride", a->stride, "Keep every K-th frame")->check(CLI::PositiveNumber);
+    add_frame_options(cmd, a->frames);  // (default --fps 12, unless --stride)
     add_threads_option(cmd, a->threads);
     cmd->callback([a] {
-      if (a->fps == 0 && a->stride == 0) a->fps = 12;
+      if (!a->frames.fps && !a->frames.stride) a->frames.fps = 12;
       run_embedding(*a);
     });
   }

@@ -6,11 +6,11 @@
 #include <stdexcept>
 #include <thread>
 
-#include "posegeo/error.hpp"
-#include "posegeo/limits.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/core/limits.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
-#include "posegeo/pose_ref.hpp"
+#include "posegeo/core/pose_ref.hpp"
 
 namespace fs = std::filesystem;
 
@@ -96,7 +96,7 @@ void print_json(const Json& j) { std::cout << json_text(j); }
 
 }  // namespace posegeo::cli
 
-#include "posegeo/geodesic.hpp"
+#include "posegeo/measures/geodesic.hpp"
 
 namespace posegeo::cli {
 

@@ -11,10 +11,10 @@
 #include <string>
 
 #include "posegeo/dataset/frame_selection.hpp"
-#include "posegeo/motion.hpp"
+#include "posegeo/core/motion.hpp"
 #include "posegeo/dataset/motion_loader.hpp"
-#include "posegeo/skeleton.hpp"
-#include "posegeo/threads.hpp"
+#include "posegeo/core/skeleton.hpp"
+#include "posegeo/core/threads.hpp"
 
 namespace posegeo::cli {
 

@@ -8,7 +8,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 namespace {
 // One write per message: std::cerr writes each << at once, and under mpirun

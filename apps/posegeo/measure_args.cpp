@@ -1,7 +1,7 @@
 #include "measure_args.hpp"
 
 #include "common.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 namespace posegeo::cli {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "posegeo/measures.hpp"
+#include "posegeo/measures/measures.hpp"
 
 namespace posegeo::cli {
 

@@ -4,11 +4,11 @@
 // Without arguments it takes subject 16's trial 16_35 from the CMU data, found as the
 // command line finds it (--data, $POSEGEO_DATA, ./data/cmu, ../shared/data/cmu).
 #include <posegeo/dataset/data_path.hpp>
-#include <posegeo/error.hpp>
+#include <posegeo/core/error.hpp>
 #include <posegeo/io/amc.hpp>
 #include <posegeo/io/asf.hpp>
-#include <posegeo/kinematics.hpp>
-#include <posegeo/measures.hpp>
+#include <posegeo/kinematics/kinematics.hpp>
+#include <posegeo/measures/measures.hpp>
 
 #include <algorithm>
 #include <cstdio>

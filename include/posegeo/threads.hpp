@@ -1,12 +1,4 @@
 #pragma once
-// The one thread-count rule of posegeo (CLI, library, experiments, Python).
-
-namespace posegeo {
-
-// `requested` threads when it is positive; else $OMP_NUM_THREADS when it holds a
-// positive number; else every core. Never more than kMaxThreads. Throws
-// UsageError when `requested` is negative or above kMaxThreads.
-int thread_count(int requested = 0);
-inline constexpr int kMaxThreads = 1024;
-
-}  // namespace posegeo
+// Moved to the core layer's folder: include "posegeo/core/threads.hpp". This
+// forwarding header stays for one release.
+#include "posegeo/core/threads.hpp"

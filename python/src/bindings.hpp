@@ -9,9 +9,9 @@
 #include <string>
 #include <utility>
 
-#include "posegeo/motion.hpp"
-#include "posegeo/measures.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/motion.hpp"
+#include "posegeo/measures/measures.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::python {
 

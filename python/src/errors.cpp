@@ -4,7 +4,7 @@
 #include <pybind11/eval.h>
 
 #include "bindings.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 namespace posegeo::python {
 

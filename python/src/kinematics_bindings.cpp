@@ -5,7 +5,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 
 namespace posegeo::python {
 

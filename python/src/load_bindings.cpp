@@ -8,7 +8,7 @@
 #include <optional>
 
 #include "bindings.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/dataset/frame_selection.hpp"
 #include "posegeo/dataset/motion_loader.hpp"
 #include "posegeo/dataset/pose_set.hpp"

@@ -6,9 +6,9 @@
 #include <mutex>
 
 #include "bindings.hpp"
-#include "posegeo/geodesic.hpp"
-#include "posegeo/measures.hpp"
-#include "posegeo/pairwise.hpp"
+#include "posegeo/measures/geodesic.hpp"
+#include "posegeo/measures/measures.hpp"
+#include "posegeo/measures/pairwise.hpp"
 
 namespace posegeo::python {
 

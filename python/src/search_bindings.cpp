@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "bindings.hpp"
-#include "posegeo/knn.hpp"
+#include "posegeo/search/knn.hpp"
 
 namespace posegeo::python {
 

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "bindings.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::python {
 

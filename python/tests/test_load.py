@@ -91,7 +91,8 @@ def test_bvh_position_channel_options():
     motion = posegeo.load_motion(bow)
     # Global FK is the file's own positions (joint_Root's row left out).
     F = model.fk(motion.theta[3], root=motion.root[3])
-    assert np.allclose(np.asarray(F).reshape(-1, 3), raw.positions(3)[1:], rtol=0, atol=1e-9)
+    # (F lists the points: each distinct place once, under the first joint there)
+    assert np.allclose(np.asarray(F).reshape(-1, 3), raw.positions(3)[1:][model.point_joints], rtol=0, atol=1e-9)
     with pytest.raises(posegeo.FormatError, match="--position-tolerance|--position-channels ignore"):
         posegeo.load_model(bow, position_tolerance=0)
     with pytest.raises(posegeo.FormatError, match="--position-channels ignore"):

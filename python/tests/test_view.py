@@ -109,7 +109,8 @@ def test_out_follows_the_cli_output_rules(tmp_path, run16, need_page):
     with pytest.raises(ValueError, match="is the input"):
         posegeo.view("between", asf, posegeo.load_asf(asf), a=m.theta[0], b=m.theta[1])
     # A motion that knn's rows name.
-    (tmp_path / "nn.rows.tsv").write_text(f"row\tfile\tindex\n0\t{amc}\t0\n1\t{amc}\t5\n")
+    (tmp_path / "nn.rows.tsv").write_text("row\tfile\tindex\ttime\ttrial\tlabel\n"
+                                          f"0\t{os.path.abspath(amc)}\t0\t0\tm\t\n1\t{os.path.abspath(amc)}\t5\t0.04\tm\t\n")
     np.save(tmp_path / "nn.indices.npy", np.array([[1]], dtype=np.int64))
     np.save(tmp_path / "nn.distances.npy", np.array([[0.5]]))
     with pytest.raises(ValueError, match="is the input"):

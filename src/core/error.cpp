@@ -1,4 +1,4 @@
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 #include "utf8.hpp"
 

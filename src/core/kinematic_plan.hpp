@@ -13,7 +13,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::detail {
 

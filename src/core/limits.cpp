@@ -1,4 +1,4 @@
-#include "posegeo/limits.hpp"
+#include "posegeo/core/limits.hpp"
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 namespace posegeo {
 

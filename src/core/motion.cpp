@@ -1,8 +1,8 @@
-#include "posegeo/motion.hpp"
+#include "posegeo/core/motion.hpp"
 
 #include <cmath>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 namespace posegeo {
 

@@ -1,8 +1,8 @@
-#include "posegeo/pose_ref.hpp"
+#include "posegeo/core/pose_ref.hpp"
 
 #include <charconv>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 namespace posegeo {
 

@@ -1,4 +1,4 @@
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 #include <algorithm>
 #include <Eigen/Geometry>
@@ -9,7 +9,7 @@
 #include <unordered_map>
 
 #include "kinematic_plan.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include <stdexcept>
 
 namespace posegeo {

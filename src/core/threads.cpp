@@ -1,4 +1,4 @@
-#include "posegeo/threads.hpp"
+#include "posegeo/core/threads.hpp"
 
 #include <sys/resource.h>
 
@@ -8,7 +8,7 @@
 #include <string>
 #include <thread>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 namespace posegeo {
 

@@ -6,7 +6,7 @@
 #include <map>
 
 #include "io/text_scan.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/text_file.hpp"
 
 namespace posegeo {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "posegeo/error.hpp"
-#include "posegeo/limits.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/core/limits.hpp"
 
 namespace posegeo {
 namespace {

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <system_error>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/npy.hpp"
 #include "posegeo/io/text_file.hpp"
 

@@ -7,13 +7,13 @@
 #include <filesystem>
 #include <thread>
 
-#include "posegeo/error.hpp"
-#include "posegeo/limits.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/core/limits.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/bvh.hpp"
-#include "posegeo/pose_ref.hpp"
-#include "posegeo/threads.hpp"
+#include "posegeo/core/pose_ref.hpp"
+#include "posegeo/core/threads.hpp"
 
 namespace fs = std::filesystem;
 

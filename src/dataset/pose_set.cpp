@@ -6,7 +6,7 @@
 #include <map>
 
 #include "posegeo/dataset/rows_tsv.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 namespace posegeo {
 

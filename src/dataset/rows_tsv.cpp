@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <system_error>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/text_file.hpp"
 
 namespace posegeo {

@@ -9,9 +9,9 @@
 #include <numbers>
 
 #include "gzip.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/text_file.hpp"
-#include "posegeo/limits.hpp"
+#include "posegeo/core/limits.hpp"
 #include "text_scan.hpp"
 
 namespace posegeo {

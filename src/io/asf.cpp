@@ -4,7 +4,7 @@
 #include <numbers>
 #include <unordered_map>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/text_file.hpp"
 #include "text_scan.hpp"
 

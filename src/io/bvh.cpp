@@ -10,9 +10,9 @@
 #include <stdexcept>
 
 #include "gzip.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/text_file.hpp"
-#include "posegeo/limits.hpp"
+#include "posegeo/core/limits.hpp"
 #include "text_scan.hpp"
 
 namespace posegeo {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/bvh.hpp"
 
 namespace posegeo {

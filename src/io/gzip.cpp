@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 namespace posegeo::gz {
 

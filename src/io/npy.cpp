@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "text_scan.hpp"
 #include "posegeo/io/output_files.hpp"
 #include "posegeo/io/text_file.hpp"

@@ -14,7 +14,7 @@
 #include <filesystem>
 #include <utility>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 namespace posegeo {
 namespace {

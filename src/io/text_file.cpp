@@ -8,7 +8,7 @@
 #include <cstring>
 
 #include "gzip.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/output_files.hpp"
 
 namespace posegeo {

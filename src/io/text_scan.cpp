@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 namespace posegeo::scan {
 

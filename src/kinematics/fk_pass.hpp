@@ -21,7 +21,7 @@
 
 #include "core/kinematic_plan.hpp"
 #include "fk_lanes.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::detail {
 

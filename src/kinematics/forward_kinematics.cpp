@@ -6,7 +6,7 @@
 #include "core/kinematic_plan.hpp"
 #include "fk_pass.hpp"
 #include "scratch.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 
 namespace posegeo {
 namespace {

@@ -16,7 +16,7 @@
 
 #include "fk_pass.hpp"
 #include "scratch.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 
 namespace posegeo {
 namespace {

@@ -1,6 +1,6 @@
 // The geodesic of conventions.md: argument checks, the straight line, the
 // trivial cases, the solver call and the guards on its result.
-#include "posegeo/geodesic.hpp"
+#include "posegeo/measures/geodesic.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -10,9 +10,9 @@
 
 #include "geodesic_solvers.hpp"
 #include "measure_checks.hpp"
-#include "posegeo/error.hpp"
-#include "posegeo/kinematics.hpp"
-#include "posegeo/limits.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
+#include "posegeo/core/limits.hpp"
 
 namespace posegeo {
 namespace {

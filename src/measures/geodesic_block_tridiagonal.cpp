@@ -35,7 +35,7 @@
 #include "geodesic_curvature.hpp"
 #include "geodesic_solvers.hpp"
 #include "geodesic_structure.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 
 namespace posegeo::detail {
 namespace {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "geodesic_solvers.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 
 namespace posegeo::detail {
 namespace {

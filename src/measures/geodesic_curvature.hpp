@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::detail {
 

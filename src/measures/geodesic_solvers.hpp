@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "posegeo/geodesic.hpp"
-#include "posegeo/motion.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/measures/geodesic.hpp"
+#include "posegeo/core/motion.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::detail {
 

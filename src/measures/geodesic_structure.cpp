@@ -32,8 +32,10 @@ std::vector<RowGroup> row_groups(const Skeleton& s, const std::vector<bool>& in)
   const int nc = static_cast<int>(chain_bones.size());
   std::vector<std::vector<int>> rows(nc), cols(nc);
   for (int c = 0; c < nc; ++c) {
+    // F's rows of the chain's points (a joint at an earlier one's place has no rows of its own).
     for (int b : chain_bones[c])
-      for (int r = 0; r < 3; ++r) rows[c].push_back(3 * (b + 1) + r);
+      if (s.is_point(b + 1))
+        for (int r = 0; r < 3; ++r) rows[c].push_back(3 * s.joint_point[b + 1] + r);
     for (int b = chain_bones[c].back(); b >= 0; b = s.bones[b].parent)
       for (std::size_t q = 0; q < s.bones[b].dofs.size(); ++q)
         cols[c].push_back(s.bones[b].dof_offset + static_cast<int>(q));

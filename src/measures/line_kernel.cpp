@@ -9,7 +9,7 @@
 
 #include "kinematics/fk_pass.hpp"
 #include "pairwise_kernels.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 #include "pairwise_scratch.hpp"
 #include "pairwise_simd.hpp"
 #include "pairwise_tiles.hpp"

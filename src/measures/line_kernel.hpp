@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "core/kinematic_plan.hpp"
-#include "posegeo/motion.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/motion.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::detail {
 

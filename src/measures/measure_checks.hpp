@@ -4,9 +4,9 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "posegeo/error.hpp"
-#include "posegeo/motion.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/core/motion.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::detail {
 

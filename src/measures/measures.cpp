@@ -1,14 +1,14 @@
 // angle, position, spheres, geodesic-approx and the by-name dispatcher
 // (conventions.md, "Measures").
-#include "posegeo/measures.hpp"
-#include "posegeo/metric_table.hpp"
+#include "posegeo/measures/measures.hpp"
+#include "posegeo/measures/metric_table.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>
 
 #include "measure_checks.hpp"
-#include "posegeo/geodesic.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/measures/geodesic.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 
 namespace posegeo {
 namespace {

@@ -1,6 +1,6 @@
 // The table of measures (metric_table.hpp): the five of conventions.md
 // ("Measures") and the registered ones, their names and the --metric list syntax.
-#include "posegeo/metric_table.hpp"
+#include "posegeo/measures/metric_table.hpp"
 
 #include <algorithm>
 #include <deque>
@@ -9,8 +9,8 @@
 #include <string>
 
 #include "measures/measure_checks.hpp"
-#include "posegeo/error.hpp"
-#include "posegeo/geodesic.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/measures/geodesic.hpp"
 
 namespace posegeo {
 namespace {

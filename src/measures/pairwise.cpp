@@ -1,7 +1,7 @@
 // Distance matrices (pairwise.hpp): argument checks, then one kernel per measure
 // (pairwise_kernels.hpp).
-#include "posegeo/pairwise.hpp"
-#include "posegeo/metric_table.hpp"
+#include "posegeo/measures/pairwise.hpp"
+#include "posegeo/measures/metric_table.hpp"
 
 #include <cmath>
 #include <string>
@@ -10,8 +10,8 @@
 #include "pairwise_kernels.hpp"
 #include "line_kernel.hpp"
 #include "pairwise_scratch.hpp"
-#include "posegeo/error.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 
 namespace posegeo {
 namespace {

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <string>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "measures/pairwise_blocks.hpp"  // (private: the block seam)
-#include "posegeo/pairwise.hpp"
+#include "posegeo/measures/pairwise.hpp"
 
 namespace posegeo {
 

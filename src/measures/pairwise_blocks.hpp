@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "posegeo/pairwise.hpp"
+#include "posegeo/measures/pairwise.hpp"
 
 namespace posegeo {
 

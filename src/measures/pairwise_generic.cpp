@@ -2,7 +2,7 @@
 // metric_table.hpp): its pair function on every pair, one task per column.
 #include "pairwise_kernels.hpp"
 #include "pairwise_tiles.hpp"
-#include "posegeo/metric_table.hpp"
+#include "posegeo/measures/metric_table.hpp"
 
 namespace posegeo::detail {
 

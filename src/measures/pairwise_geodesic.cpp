@@ -18,8 +18,8 @@
 
 #include "pairwise_kernels.hpp"
 #include "pairwise_tiles.hpp"
-#include "posegeo/error.hpp"
-#include "posegeo/geodesic.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/measures/geodesic.hpp"
 
 namespace posegeo::detail {
 

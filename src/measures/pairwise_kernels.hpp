@@ -10,9 +10,9 @@
 #include <string>
 
 #include "pairwise_parallel.hpp"
-#include "posegeo/motion.hpp"
-#include "posegeo/geodesic.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/motion.hpp"
+#include "posegeo/measures/geodesic.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo {
 struct MetricDefinition;

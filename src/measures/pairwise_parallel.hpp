@@ -10,7 +10,7 @@
 // at their next task and is rethrown to the caller.
 #include <omp.h>
 
-#include "posegeo/threads.hpp"
+#include "posegeo/core/threads.hpp"
 
 #include <algorithm>
 #include <atomic>

@@ -14,7 +14,7 @@
 #include "pairwise_scratch.hpp"
 #include "pairwise_simd.hpp"
 #include "pairwise_tiles.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 
 namespace posegeo::detail {
 namespace {

@@ -13,7 +13,7 @@
 
 #include "job_state.hpp"
 #include "mpi_job.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 namespace posegeo::mpi {
 namespace detail {

@@ -7,7 +7,7 @@
 #include <functional>
 #include <string>
 
-#include "posegeo/motion.hpp"
+#include "posegeo/core/motion.hpp"
 
 namespace posegeo::mpi::detail {
 

@@ -15,7 +15,7 @@
 #include "hand_out.hpp"
 #include "job_state.hpp"
 #include "mpi_job.hpp"
-#include "posegeo/threads.hpp"
+#include "posegeo/core/threads.hpp"
 #include "search/knn_index_access.hpp"
 
 namespace posegeo::mpi {

@@ -22,7 +22,7 @@
 #include "hand_out.hpp"
 #include "job_state.hpp"
 #include "mpi_job.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/npy.hpp"
 #include "posegeo/io/output_files.hpp"
 #include "io/temporaries.hpp"

@@ -17,9 +17,9 @@
 #include <functional>
 #include <string>
 
-#include "posegeo/knn.hpp"
+#include "posegeo/search/knn.hpp"
 #include "measures/pairwise_blocks.hpp"  // (private: the block seam)
-#include "posegeo/pairwise.hpp"
+#include "posegeo/measures/pairwise.hpp"
 
 namespace posegeo::mpi {
 

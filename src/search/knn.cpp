@@ -26,8 +26,8 @@
 // bits of pairwise_distances. Queries are independent tasks taken from a shared
 // counter, each computed by one thread alone, so the result is the same bits for
 // any thread count.
-#include "posegeo/knn.hpp"
-#include "posegeo/metric_table.hpp"
+#include "posegeo/search/knn.hpp"
+#include "posegeo/measures/metric_table.hpp"
 
 #include <omp.h>
 
@@ -48,11 +48,11 @@
 #include <utility>
 #include <vector>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "measures/measure_checks.hpp"
-#include "posegeo/kinematics.hpp"
-#include "posegeo/pairwise.hpp"
-#include "posegeo/threads.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
+#include "posegeo/measures/pairwise.hpp"
+#include "posegeo/core/threads.hpp"
 
 namespace posegeo {
 namespace {

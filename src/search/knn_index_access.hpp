@@ -2,7 +2,7 @@
 // The MPI driver's seam into k-NN (src/mpi; private: posegeo_internal): rows
 // first … first + count − 1 of a k-NN graph, the same bits as those rows of
 // KnnIndex::graph(options), for splitting one graph over processes.
-#include "posegeo/knn.hpp"
+#include "posegeo/search/knn.hpp"
 
 namespace posegeo::detail {
 

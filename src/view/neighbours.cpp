@@ -1,7 +1,7 @@
 // The neighbours scene's queries from `posegeo knn`'s files (view.hpp).
 #include <filesystem>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "view/view.hpp"
 
 namespace posegeo::view {

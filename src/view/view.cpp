@@ -4,14 +4,14 @@
 
 #include <cmath>
 
-#include "posegeo/error.hpp"
-#include "posegeo/geodesic.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/measures/geodesic.hpp"
 #include "posegeo/io/bvh.hpp"
 #include "posegeo/io/output_files.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 #include "posegeo/learn/mds.hpp"
-#include "posegeo/limits.hpp"
-#include "posegeo/pairwise.hpp"
+#include "posegeo/core/limits.hpp"
+#include "posegeo/measures/pairwise.hpp"
 
 // The page bundled from viewer/ by the build (page_blob.cpp); empty when npm was missing.
 extern "C" const char posegeo_viewer_page_begin[];

@@ -10,9 +10,9 @@
 
 #include "posegeo/dataset/knn_files.hpp"
 #include "posegeo/dataset/motion_loader.hpp"
-#include "posegeo/measures.hpp"
-#include "posegeo/motion.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/measures/measures.hpp"
+#include "posegeo/core/motion.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 
 namespace posegeo::view {

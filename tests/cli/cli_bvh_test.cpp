@@ -8,8 +8,8 @@
 
 #include "posegeo/io/bvh.hpp"
 #include "posegeo/io/npy.hpp"
-#include "posegeo/kinematics.hpp"
-#include "posegeo/measures.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
+#include "posegeo/measures/measures.hpp"
 #include "run_process.hpp"
 
 namespace fs = std::filesystem;

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "posegeo/dataset/data_path.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 namespace posegeo {
 namespace {

@@ -9,9 +9,9 @@
 #include <limits>
 #include <string>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/dataset/frame_selection.hpp"
-#include "posegeo/threads.hpp"
+#include "posegeo/core/threads.hpp"
 
 namespace posegeo {
 namespace {

@@ -5,7 +5,7 @@
 
 #include <filesystem>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/npy.hpp"
 #include "scratch_dir.hpp"
 

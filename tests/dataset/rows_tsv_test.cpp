@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "scratch_dir.hpp"
 
 namespace posegeo {

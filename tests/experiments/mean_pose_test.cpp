@@ -8,8 +8,8 @@
 #include "posegeo/dataset/data_path.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
-#include "posegeo/kinematics.hpp"
-#include "posegeo/measures.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
+#include "posegeo/measures/measures.hpp"
 
 namespace posegeo::experiments {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "posegeo/dataset/data_path.hpp"
-#include "posegeo/reproduce.hpp"
+#include "posegeo/experiments/reproduce.hpp"
 
 namespace posegeo {
 namespace {

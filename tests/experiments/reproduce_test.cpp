@@ -1,7 +1,7 @@
 // `reproduce` end to end: a quick run on the shared data (keys of cli.md, numbers in
 // range, files written), skipping on a reduced data folder, the same numbers for
 // any thread count, and the trials following the seed.
-#include "posegeo/reproduce.hpp"
+#include "posegeo/experiments/reproduce.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "posegeo/dataset/data_path.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 
 namespace posegeo {
 namespace {

@@ -9,7 +9,7 @@
 #include <random>
 
 #include "posegeo/dataset/data_path.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/text_file.hpp"

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/text_file.hpp"
 #include "reference_fk.hpp"

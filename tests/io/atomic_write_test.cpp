@@ -27,7 +27,7 @@
 #include <thread>
 #include <vector>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/npy.hpp"
 #include "posegeo/io/text_file.hpp"
 #include "run_process.hpp"

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/bvh.hpp"

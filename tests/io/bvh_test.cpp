@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "posegeo/dataset/data_path.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/bvh.hpp"

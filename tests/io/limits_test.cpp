@@ -8,11 +8,11 @@
 #include <limits>
 #include <string>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/bvh.hpp"
-#include "posegeo/limits.hpp"
+#include "posegeo/core/limits.hpp"
 
 namespace posegeo {
 namespace {

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/npy.hpp"
 
 namespace posegeo {

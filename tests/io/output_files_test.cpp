@@ -12,7 +12,7 @@
 #include <sstream>
 #include <thread>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/npy.hpp"
 #include "posegeo/io/output_files.hpp"
 #include "posegeo/io/text_file.hpp"

@@ -1,8 +1,8 @@
 // FILE@INDEX pose references.
 #include <gtest/gtest.h>
 
-#include "posegeo/error.hpp"
-#include "posegeo/pose_ref.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/core/pose_ref.hpp"
 
 namespace posegeo {
 namespace {

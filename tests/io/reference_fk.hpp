@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
-#include "posegeo/motion.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/motion.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::test {
 

@@ -11,7 +11,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/text_file.hpp"
 #include "io/text_scan.hpp"
 

@@ -15,8 +15,8 @@
 #include "cmu_data.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
-#include "posegeo/kinematics.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::test {
 

@@ -14,7 +14,7 @@
 
 #include "cmu_data.hpp"
 #include "posegeo/io/asf.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::numerics {
 

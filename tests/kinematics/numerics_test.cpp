@@ -9,7 +9,7 @@
 #include <Eigen/SVD>
 
 #include "numerics_reference.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 
 namespace posegeo {
 namespace {

@@ -13,8 +13,8 @@
 #include "cmu_data.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
-#include "posegeo/measures.hpp"
-#include "posegeo/pairwise.hpp"
+#include "posegeo/measures/measures.hpp"
+#include "posegeo/measures/pairwise.hpp"
 
 namespace posegeo {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "measures_test_skeletons.hpp"
-#include "posegeo/geodesic.hpp"
+#include "posegeo/measures/geodesic.hpp"
 
 namespace posegeo {
 namespace {

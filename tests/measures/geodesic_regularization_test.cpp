@@ -10,8 +10,8 @@
 #include <string>
 
 #include "measures_test_skeletons.hpp"
-#include "posegeo/geodesic.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/measures/geodesic.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 
 namespace posegeo {
 namespace {

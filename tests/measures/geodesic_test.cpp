@@ -12,11 +12,11 @@
 #include "measures/geodesic_curvature.hpp"
 #include "measures/geodesic_structure.hpp"
 #include "measures_test_skeletons.hpp"
-#include "posegeo/error.hpp"
-#include "posegeo/geodesic.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/measures/geodesic.hpp"
 #include "posegeo/io/bvh.hpp"
-#include "posegeo/kinematics.hpp"
-#include "posegeo/measures.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
+#include "posegeo/measures/measures.hpp"
 
 namespace posegeo {
 namespace {

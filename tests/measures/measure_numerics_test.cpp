@@ -6,10 +6,10 @@
 #include <gtest/gtest.h>
 
 #include "kinematics/numerics_reference.hpp"
-#include "posegeo/geodesic.hpp"
-#include "posegeo/kinematics.hpp"
-#include "posegeo/measures.hpp"
-#include "posegeo/pairwise.hpp"
+#include "posegeo/measures/geodesic.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
+#include "posegeo/measures/measures.hpp"
+#include "posegeo/measures/pairwise.hpp"
 
 namespace posegeo {
 namespace {

@@ -5,10 +5,10 @@
 #include <random>
 
 #include "measures_test_skeletons.hpp"
-#include "posegeo/error.hpp"
-#include "posegeo/geodesic.hpp"
-#include "posegeo/kinematics.hpp"
-#include "posegeo/measures.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/measures/geodesic.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
+#include "posegeo/measures/measures.hpp"
 
 namespace posegeo {
 namespace {

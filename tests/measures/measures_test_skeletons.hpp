@@ -18,8 +18,8 @@
 #include "cmu_data.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
-#include "posegeo/motion.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/motion.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo::test {
 

@@ -12,9 +12,9 @@
 #include "cmu_data.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "measures/pairwise_blocks.hpp"  // (private: the block seam)
-#include "posegeo/pairwise.hpp"
+#include "posegeo/measures/pairwise.hpp"
 
 namespace posegeo {
 namespace {

@@ -1,7 +1,7 @@
 // Distance matrices (pairwise.hpp) against the single-pair measures, numpy/scipy,
 // and their own properties: exact symmetry and zero diagonal, the same bits for
 // any thread count, cross_distances equal to pairwise_distances.
-#include "posegeo/pairwise.hpp"
+#include "posegeo/measures/pairwise.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -23,15 +23,15 @@
 #include <vector>
 
 #include "cmu_data.hpp"
-#include "posegeo/error.hpp"
-#include "posegeo/geodesic.hpp"
+#include "posegeo/core/error.hpp"
+#include "posegeo/measures/geodesic.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/io/bvh.hpp"
 #include "posegeo/io/npy.hpp"
-#include "posegeo/kinematics.hpp"
+#include "posegeo/kinematics/kinematics.hpp"
 #include "measures/pairwise_blocks.hpp"  // (private: the block seam)
-#include "posegeo/measures.hpp"
+#include "posegeo/measures/measures.hpp"
 
 namespace posegeo {
 namespace {

@@ -202,12 +202,16 @@ def test_bones_are_their_offsets_where_the_channels_repeat_them(cli):
     path = DATA / "bvh" / BOW
     b = ref.parse(path)
     keep = ref.model_joints(b)
+    points = ref.distinct_points(b)  # fk lists F's points: each distinct place once
     j = fk_json(cli, path, [0, 5])
     for fr in j["frames"]:
         P = np.asarray(fr["positions"], float)
-        for row, k in enumerate(keep[1:], start=1):
+        R = ref.positions(b, fr["index"])
+        # the point each joint sits at, by the reference's own positions
+        at = {k: min(range(len(points)), key=lambda i: np.abs(R[points[i]] - R[k]).max()) for k in keep}
+        for k in keep[1:]:
             jt = b.joints[k]
-            seg = np.linalg.norm(P[row] - P[keep.index(jt.parent)])
+            seg = np.linalg.norm(P[at[k]] - P[at[jt.parent]])
             assert abs(seg - np.linalg.norm(jt.offset)) <= 1e-9 * max(1.0, np.linalg.norm(jt.offset)), jt.name
             if not jt.end_site and np.linalg.norm(jt.offset) > 1:
                 doubled = np.linalg.norm(jt.offset + b.values[fr["index"], jt.first : jt.first + 3])

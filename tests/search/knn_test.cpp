@@ -3,7 +3,7 @@
 // for bit, for every measure, k = 1 and 10, with and without exclusions; the same
 // bits for any thread count; the §3.3 leave-one-trial-out 1-NN classification
 // through knn equal to the matrix path's.
-#include "posegeo/knn.hpp"
+#include "posegeo/search/knn.hpp"
 #include "search/knn_index_access.hpp"
 
 #include <gtest/gtest.h>
@@ -17,11 +17,11 @@
 #include <vector>
 
 #include "cmu_data.hpp"
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/amc.hpp"
 #include "posegeo/io/asf.hpp"
 #include "posegeo/learn/nearest_neighbour.hpp"
-#include "posegeo/pairwise.hpp"
+#include "posegeo/measures/pairwise.hpp"
 
 namespace posegeo {
 namespace {

@@ -1,17 +1,17 @@
 // The table of measures (metric_table.hpp): a measure registered in one place is found by
 // name, in the help text, by distance(), by the matrices and by exact k-NN. (ctest runs each
 // test in its own process, so the registered measure stays in this one.)
-#include "posegeo/metric_table.hpp"
+#include "posegeo/measures/metric_table.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 
-#include "posegeo/error.hpp"
+#include "posegeo/core/error.hpp"
 #include "posegeo/io/asf.hpp"
-#include "posegeo/knn.hpp"
-#include "posegeo/pairwise.hpp"
+#include "posegeo/search/knn.hpp"
+#include "posegeo/measures/pairwise.hpp"
 #include "cmu_data.hpp"
 
 namespace posegeo {

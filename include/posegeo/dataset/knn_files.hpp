@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "posegeo/dataset/rows_tsv.hpp"
-#include "posegeo/motion.hpp"
+#include "posegeo/core/motion.hpp"
 
 namespace posegeo {
 

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "posegeo/io/bvh.hpp"
-#include "posegeo/motion.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/motion.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo {
 

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "posegeo/dataset/frame_selection.hpp"
-#include "posegeo/motion.hpp"
+#include "posegeo/core/motion.hpp"
 #include "posegeo/dataset/motion_loader.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo {
 

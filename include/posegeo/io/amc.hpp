@@ -3,8 +3,8 @@
 #include <string>
 #include <string_view>
 
-#include "posegeo/motion.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/motion.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo {
 

@@ -3,7 +3,7 @@
 #include <string>
 #include <string_view>
 
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo {
 

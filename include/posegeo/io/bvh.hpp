@@ -6,8 +6,8 @@
 #include <string_view>
 #include <vector>
 
-#include "posegeo/motion.hpp"
-#include "posegeo/skeleton.hpp"
+#include "posegeo/core/motion.hpp"
+#include "posegeo/core/skeleton.hpp"
 
 namespace posegeo {
 

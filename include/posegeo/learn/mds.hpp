@@ -14,14 +14,13 @@
 //
 // first_component_share = λ1 / Σ_{λᵢ>0} λᵢ over ALL eigenvalues of B:
 //  * n ≤ kMdsDenseShareLimit: exact, all eigenvalues from a dense values-only eigensolve
-//    (O(n³); ~15 ms at n = 500, ~0.1 s at n = 1000).
+//    (O(n³)).
 //  * larger n (Spectra only): Σλ⁺ = trace(B) − Σλ⁻. The 8 most negative eigenvalues are found
 //    with Lanczos (on B + μI, as above); if the least negative of them is > −1e-13·μ, every
 //    eigenvalue not found lies in (−1e-13·μ, ∞), so the sum misses at most n·1e-13·μ (about
 //    the rounding error of a dense solve). That is the case for near-Euclidean D (B has only
-//    rounding-level negative eigenvalues): ~0.05 s at n = 1100. Otherwise (significant
-//    negative eigenvalues, or Lanczos fails) the dense values-only solve is used (~0.2 s at
-//    n = 1100, ~6 s at n = 3000).
+//    rounding-level negative eigenvalues). Otherwise (significant negative eigenvalues, or
+//    Lanczos fails) the dense values-only solve is used (times: bench/README.md).
 // If B has no positive eigenvalue (all distances 0, or n = 1) the share is 0.
 //
 // D must be square with finite entries; it is used through ½(D∘D + (D∘D)ᵀ), i.e. as if

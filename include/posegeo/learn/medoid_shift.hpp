@@ -8,7 +8,7 @@
 // smallest j). Iterating m from every point reaches a fixed point m(p) = p, its mode; points
 // sharing a mode form a cluster. (The kernel density never decreases along m, so the map has
 // no cycles except through exact ties; should one occur, its smallest index is taken as the
-// mode.) Cost: one n×n×n GEMM + n² exp per call (~0.1 s at n = 1000 on one core).
+// mode.) Cost: one n×n×n GEMM + n² exp per call.
 #include <Eigen/Dense>
 #include <optional>
 #include <vector>
