@@ -112,8 +112,11 @@ void add_regularization_option(CLI::App* cmd, double& regularization) {
 
 }  // namespace posegeo::cli
 
+#include <poll.h>
 #include <signal.h>
 #include <unistd.h>
+
+#include <cstdio>
 
 #include "posegeo/io/output_files.hpp"
 
@@ -176,6 +179,25 @@ void install_signal_handlers() {
     if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
     ::sigaction(sig, &sa, nullptr);
   }
+  // A reader that goes away (a FIFO, `| head`) and a file past `ulimit -f` would
+  // kill posegeo with its temporaries in place: ignored, write() fails with EPIPE
+  // or EFBIG instead, which OutputFiles reports (exit 3) after removing them.
+  ::signal(SIGPIPE, SIG_IGN);
+  ::signal(SIGXFSZ, SIG_IGN);
+}
+
+bool stdout_reader_gone() {
+  // The write end of a pipe or socket whose reader closed polls as an error.
+  struct pollfd p {STDOUT_FILENO, POLLOUT, 0};
+  return ::poll(&p, 1, 0) == 1 && (p.revents & POLLERR) != 0;
+}
+
+void end_as_by_sigpipe() {
+  std::fflush(nullptr);
+  remove_temporary_files();
+  ::signal(SIGPIPE, SIG_DFL);
+  ::raise(SIGPIPE);
+  ::_exit(128 + SIGPIPE);
 }
 
 }  // namespace posegeo::cli

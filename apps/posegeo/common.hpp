@@ -86,6 +86,11 @@ void require_finite(const Eigen::DenseBase<Derived>& values, const std::string& 
 }
 
 // SIGINT, SIGTERM, SIGHUP: every temporary output is deleted and posegeo exits at
-// once with 128 + the signal (130, 143, 129). main() installs it first.
+// once with 128 + the signal (130, 143, 129). SIGPIPE and SIGXFSZ are ignored, so
+// a write fails instead (exit 3). main() installs it first.
 void install_signal_handlers();
+// True when stdout is a pipe or socket whose reader has gone (`| head`).
+bool stdout_reader_gone();
+// Ends posegeo as SIGPIPE ends Unix tools (quietly, status 128 + 13), temporaries removed.
+[[noreturn]] void end_as_by_sigpipe();
 }  // namespace posegeo::cli

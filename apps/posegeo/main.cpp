@@ -32,7 +32,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
     std::cout.flush();
-    if (!std::cout) {
+    // A table piped into `head`: its files are published, stdout's reader left early.
+    if ((!std::cout || std::ferror(stdout)) && posegeo::cli::stdout_reader_gone()) posegeo::cli::end_as_by_sigpipe();
+    if (!std::cout || std::ferror(stdout)) {
       std::cerr << "posegeo: cannot write to standard output\n";
       return 1;
     }
