@@ -1,6 +1,8 @@
 #include "common.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <stdexcept>
@@ -25,7 +27,7 @@ void add_load_options(CLI::App* cmd, LoadArgs& args, const std::string& asf_help
 }
 
 MotionLoader make_loader(const LoadArgs& args) {
-  if (!args.max_memory.empty()) set_memory_limit(parse_size(args.max_memory));
+  if (args.max_memory) set_memory_limit(parse_size(*args.max_memory));
   LoadOptions o;
   o.reference = args.asf;
   o.source_fps = args.source_fps;
@@ -50,15 +52,17 @@ FrameSelection frame_selection(const FrameArgs& args) {
 CLI::Validator non_negative() {
   return CLI::Validator(
       [](std::string& text) {
+        // Decimal only (no hex, as files); an underflow (1e-310, 1e-400) is a tiny
+        // finite number, not an error: from_chars leaves v 0 then.
         double v = 0;
-        std::size_t used = 0;
-        try {
-          v = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        return used == text.size() && std::isfinite(v) && v >= 0 ? std::string()
-                                                                 : "must be a finite number >= 0, not '" + text + "'";
+        const char* const end = text.data() + text.size();
+        const auto [p, ec] = std::from_chars(text.data(), end, v, std::chars_format::general);
+        const bool underflow =
+            ec == std::errc::result_out_of_range && std::isfinite(std::strtod(text.c_str(), nullptr));
+        return p == end && !text.empty() && (ec == std::errc() || underflow) && std::isfinite(v) && v >= 0 &&
+                       text[0] != '-'
+                   ? std::string()
+                   : "must be a finite number >= 0, not '" + text + "'";
       },
       "NUMBER >= 0");
 }

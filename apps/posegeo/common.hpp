@@ -24,7 +24,7 @@ using Json = nlohmann::ordered_json;
 struct LoadArgs {
   std::string asf;
   std::optional<double> source_fps;
-  std::string max_memory;  // --max-memory SIZE (limits.hpp), applied by make_loader
+  std::optional<std::string> max_memory;  // --max-memory SIZE (limits.hpp), applied by make_loader ("" is no size)
 };
 void add_load_options(CLI::App* cmd, LoadArgs& args, const std::string& asf_help =
                       "Reference model, .asf or .bvh (default: the first motion's own)");

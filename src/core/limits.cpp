@@ -65,27 +65,31 @@ std::size_t default_limit() {
 }  // namespace
 
 std::size_t parse_size(std::string_view text, std::string_view name) {
-  const std::string t(text);
-  char* end = nullptr;
-  const double v = std::strtod(t.c_str(), &end);
-  double scale = 1;
-  std::string_view rest(end, static_cast<std::size_t>(t.c_str() + t.size() - end));
+  // A decimal number (never hex, inf or nan: from_chars' general format), then an
+  // optional unit; without one it counts bytes and must be whole ("1.9" is no size).
+  double v = 0;
+  const char* const b = text.data();
+  const char* const e = b + text.size();
+  const auto [end, ec] = std::from_chars(b, e, v, std::chars_format::general);
+  std::string_view rest(end, static_cast<std::size_t>(e - end));
+  double scale = ec == std::errc() && end != b ? 1 : 0;
   if (!rest.empty() && (rest.back() == 'B' || rest.back() == 'b')) rest.remove_suffix(1);
   if (rest.size() == 1) {
     switch (rest[0]) {
-      case 'k': case 'K': scale = 1024.0; break;
-      case 'm': case 'M': scale = 1024.0 * 1024; break;
-      case 'g': case 'G': scale = 1024.0 * 1024 * 1024; break;
-      case 't': case 'T': scale = 1024.0 * 1024 * 1024 * 1024; break;
+      case 'k': case 'K': scale *= 1024.0; break;
+      case 'm': case 'M': scale *= 1024.0 * 1024; break;
+      case 'g': case 'G': scale *= 1024.0 * 1024 * 1024; break;
+      case 't': case 'T': scale *= 1024.0 * 1024 * 1024 * 1024; break;
       default: scale = 0;
     }
-  } else if (!rest.empty()) {
+  } else if (!rest.empty() || v != std::floor(v)) {
     scale = 0;
   }
   const double bytes = v * scale;
-  if (end == t.c_str() || scale == 0 || !std::isfinite(bytes) || bytes < 1 || bytes > 1.0e18)
-    throw UsageError(std::string(name) + " '" + t.substr(0, 40) +
-                     "': expected a size in bytes, like 8G, 512M or 1e9 (at least 1, at most 1e18)");
+  if (scale == 0 || !std::isfinite(bytes) || bytes < 1 || bytes > 1.0e18)
+    throw UsageError(std::string(name) + " '" + std::string(text.substr(0, 40)) +
+                     "': expected a size: a whole number of bytes (1500000, 1e9) or a number with K, M, G or T "
+                     "(512M, 1.5G), at least 1 byte and at most 1e18");
   return static_cast<std::size_t>(bytes);
 }
 
