@@ -250,8 +250,17 @@ std::string temporary_beside(const std::string& final_path) {
   static std::atomic<unsigned long> counter{0};
   const auto stamp = static_cast<unsigned long>(std::chrono::steady_clock::now().time_since_epoch().count());
   // Unique among processes (pid), threads (counter) and reruns (time stamp).
-  std::string tmp = final_path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1)) +
-                    "." + std::to_string(stamp % 1000000007ul);
+  const std::string suffix = ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1)) +
+                             "." + std::to_string(stamp % 1000000007ul);
+  // The name must fit in a folder entry (NAME_MAX, 255 bytes) whatever the final
+  // name's length: a long one is cut, at a UTF-8 character's start, to make room.
+  const std::size_t slash = final_path.rfind('/'), start = slash == std::string::npos ? 0 : slash + 1;
+  std::size_t keep = final_path.size() - start;
+  if (keep + suffix.size() > NAME_MAX) {
+    keep = NAME_MAX - suffix.size();
+    while (keep > 0 && (static_cast<unsigned char>(final_path[start + keep]) & 0xC0) == 0x80) --keep;
+  }
+  std::string tmp = final_path.substr(0, start + keep) + suffix;
   // Registered before it exists, so a signal between open and registration leaves nothing.
   register_temp(tmp);
   return tmp;

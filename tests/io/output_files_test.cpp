@@ -187,3 +187,39 @@ TEST_F(OutputFilesTest, StreamedNpyIsTheBytesOfNpyBytes) {
 
 }  // namespace
 }  // namespace posegeo
+
+namespace posegeo {
+namespace {
+
+// A legal name of 250 bytes (or 125 two-byte characters): its temporary's name
+// still fits in a folder entry (255 bytes), holds ".tmp." and starts with the
+// final name cut at a character's start; remove_temporary_files() knows it.
+TEST_F(OutputFilesTest, ATemporaryOfALongNameFitsInAFolderEntry) {
+  std::string e_acute;
+  for (int i = 0; i < 125; ++i) e_acute += "\xc3\xa9";
+  for (const std::string& name : {std::string(250, 'n'), e_acute}) {
+    OutputFiles out;
+    out.write(out.open(p(name)), "data");
+    std::vector<std::string> now = names();
+    ASSERT_EQ(now.size(), 1u);
+    const std::string tmp = now[0];
+    EXPECT_LE(tmp.size(), 255u);
+    const std::size_t at = tmp.find(".tmp.");
+    ASSERT_NE(at, std::string::npos) << tmp;
+    EXPECT_GT(at, 200u);
+    EXPECT_EQ(name.compare(0, at, tmp, 0, at), 0) << tmp;
+    EXPECT_NE(static_cast<unsigned char>(name[at]) & 0xC0, 0x80) << "cut inside a character";
+    if (name == e_acute) {
+      remove_temporary_files();  // as the signal handler does
+      EXPECT_TRUE(names().empty());
+      continue;
+    }
+    out.publish();
+    EXPECT_EQ(names(), std::vector<std::string>{name});
+    EXPECT_EQ(slurp(d / name), "data");
+    fs::remove(d / name);
+  }
+}
+
+}  // namespace
+}  // namespace posegeo
