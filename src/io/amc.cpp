@@ -127,8 +127,22 @@ Motion AmcParser::run(double fps) {
   seen_.assign(slots_.size(), -1);
   const SlotTable table(slots_);
   const int dofs = sk_.dofs;
-  const long max_frames =
-      static_cast<long>(std::min<double>(static_cast<double>(memory_limit()) / (2.0 * 8 * (dofs + 6)), 1e15));
+  std::vector<double> theta, root;
+  std::vector<long> numbers;
+  // Counted against the limit: the text being parsed, the vectors here (old and new
+  // buffer while they grow, values and frame numbers) and the Motion they become.
+  const double text_bytes = static_cast<double>(text_.size()), frame_bytes = 8.0 * (dofs + 6 + 1);
+  std::size_t capacity = 0;  // frames the vectors hold room for
+  auto reserve = [&](std::size_t frames) {
+    check_memory(text_bytes + frame_bytes * static_cast<double>(capacity + frames),
+                 frame_index_ < 0 ? std::string("reading it")
+                                  : "reading more than " + std::to_string(frame_index_ + 1) + " frames",
+                 name_, line_);
+    theta.reserve(frames * dofs);
+    root.reserve(frames * 6);
+    numbers.reserve(frames);
+    capacity = frames;
+  };
   int root_dest[6];
   bool root_angle[6];
   for (std::size_t k = 0; k < sk_.root.order.size() && k < 6; ++k) {
@@ -136,8 +150,6 @@ Motion AmcParser::run(double fps) {
     root_angle[k] = sk_.root.order[k] >= 3;
   }
 
-  std::vector<double> theta, root;
-  std::vector<long> numbers;
   double scale = sk_.degrees ? kDegToRad : 1.0;
   bool header = true;
   double values[6];
@@ -184,18 +196,13 @@ Motion AmcParser::run(double fps) {
           fail("frame number " + std::to_string(number) + " skips frames (expected " +
                std::to_string(frame_number_ + 1) + ")");
       } else {
-        // Estimate the frame count from the size of the text (bounded by it).
-        const std::size_t est = std::min<std::size_t>(
-            text_.size() / (16 + 8 * static_cast<std::size_t>(dofs + 6)) + 16, static_cast<std::size_t>(max_frames));
-        theta.reserve(est * dofs);
-        root.reserve(est * 6);
-        numbers.reserve(est);
+        // Estimate the frame count from the size of the text (bounded by it), within the limit.
+        const double est = text_bytes / (16 + 8.0 * (dofs + 6)) + 16;
+        const double room = (static_cast<double>(memory_limit()) - text_bytes) / (2 * frame_bytes);
+        reserve(static_cast<std::size_t>(std::max(1.0, std::min(est, room))));
       }
       if (frame_index_ + 1 >= INT_MAX) fail("too many frames");
-      // Counted as they are parsed: the values twice (the vectors here, then the Motion).
-      if (frame_index_ + 1 >= max_frames)
-        check_memory(2.0 * 8 * static_cast<double>(dofs + 6) * static_cast<double>(frame_index_ + 2),
-                     "reading more than " + std::to_string(frame_index_ + 1) + " frames", name_, line_);
+      if (static_cast<std::size_t>(frame_index_ + 1) >= capacity) reserve(2 * capacity);
       header = false;
       ++frame_index_;
       frame_number_ = number;
@@ -247,10 +254,12 @@ Motion AmcParser::run(double fps) {
   }
   end_frame();
 
+  const long frames = frame_index_ + 1;
+  check_memory(text_bytes + frame_bytes * static_cast<double>(capacity + static_cast<std::size_t>(frames)),
+               "reading " + std::to_string(frames) + " frames", name_, line_);
   Motion m;
   m.source = name_;
   m.fps = fps;
-  const long frames = frame_index_ + 1;
   m.theta = Eigen::Map<const RowMatrixXd>(theta.data(), frames, dofs);
   m.root = Eigen::Map<const RowMatrixXd>(root.data(), frames, 6);
   m.frame_numbers = std::move(numbers);
@@ -294,7 +303,7 @@ Motion parse_amc(std::string_view text, const Skeleton& skeleton, const std::str
 }
 
 Motion read_amc(const std::string& path, const Skeleton& skeleton, double fps) {
-  const std::string text = read_file(path);
+  const std::string text = read_text_file(path);
   return parse_amc(text, skeleton, path, fps);
 }
 

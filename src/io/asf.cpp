@@ -482,7 +482,7 @@ Skeleton parse_asf(std::string_view text, const std::string& name) {
 }
 
 Skeleton read_asf(const std::string& path) {
-  const std::string text = read_file(path);
+  const std::string text = read_text_file(path);
   return parse_asf(text, path);
 }
 

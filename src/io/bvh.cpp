@@ -247,10 +247,13 @@ void BvhParser::motion() {
   ts_.skip_line();
 
   const int nc = bvh_.channels;
-  // Frames are counted as they are parsed (a header may lie): the values twice (parsed, then the matrix).
-  const double max_frames = static_cast<double>(memory_limit()) / (2.0 * 8 * std::max(nc, 1));
+  // Frames are counted as they are parsed (a header may lie): the values twice (parsed, then the
+  // matrix), with the text they are parsed from.
   const char* p = ts_.pos();
   const char* const end = ts_.end();
+  const double text_bytes = static_cast<double>(text_.size());
+  const double max_frames =
+      std::max(0.0, static_cast<double>(memory_limit()) - text_bytes) / (2.0 * 8 * std::max(nc, 1));
   long line = ts_.line() - 1;
   std::vector<double> values;
   // Reserve from the count only as far as the text could hold it.
@@ -268,7 +271,7 @@ void BvhParser::motion() {
     if (have == frames) fail_at(line, "more frame lines than 'Frames: " + std::to_string(frames) + "'");
     if (have == INT_MAX) fail_at(line, "too many frames");
     if (static_cast<double>(have) + 1 > max_frames)
-      check_memory(2.0 * 8 * nc * (static_cast<double>(have) + 1),
+      check_memory(text_bytes + 2.0 * 8 * nc * (static_cast<double>(have) + 1),
                    "reading more than " + std::to_string(have) + " frames", bvh_.source, line);
     scan::Tokens t(ln);
     std::string_view v;
@@ -361,7 +364,7 @@ BvhMotion parse_bvh(std::string_view text, const std::string& name) {
 }
 
 BvhMotion read_bvh(const std::string& path) {
-  const std::string text = read_file(path);
+  const std::string text = read_text_file(path);
   return parse_bvh(text, path);
 }
 

@@ -6,10 +6,12 @@
 #include <stdexcept>
 
 #include "posegeo/error.hpp"
+#include "posegeo/limits.hpp"
+#include "text_scan.hpp"
 
 namespace posegeo::gz {
 
-std::string inflate(std::string_view data, const std::string& name, std::size_t max_bytes) {
+std::string inflate(std::string_view data, const std::string& name, std::size_t max_bytes, bool text) {
   // The gzip trailer holds the inflated size (mod 2^32, last member only): a
   // hint that saves regrowing, trusted only up to 16:1 (text motion files
   // compress 3-8:1), so a size field that lies costs at most 16 times the file;
@@ -21,7 +23,9 @@ std::string inflate(std::string_view data, const std::string& name, std::size_t 
     if (isize >= data.size()) hint = std::min(isize + 1, data.size() * 16);
   }
   std::string out;
-  out.resize(std::min(std::max<std::size_t>(hint, 1u << 16), max_bytes));
+  const std::size_t first = std::min(std::max<std::size_t>(hint, 1u << 16), max_bytes);
+  check_memory(static_cast<double>(data.size() + first), "inflating it", name);
+  out.resize(first);
   std::size_t have = 0;
   z_stream zs{};
   if (inflateInit2(&zs, 15 + 16) != Z_OK) throw InputError(name, 0, "cannot start gzip decompression");
@@ -34,7 +38,15 @@ std::string inflate(std::string_view data, const std::string& name, std::size_t 
   for (;;) {
     if (have == out.size()) {
       if (out.size() >= max_bytes) fail("gzip data inflates to more than " + std::to_string(max_bytes >> 20) + " MiB");
-      out.resize(std::min(out.size() * 2, max_bytes));
+      const std::size_t grown = std::min(out.size() * 2, max_bytes);
+      try {  // the input, the old buffer and the new one, while it is copied
+        check_memory(static_cast<double>(data.size() + out.size() + grown),
+                     "inflating more than " + size_text(static_cast<double>(have)), name);
+      } catch (...) {
+        inflateEnd(&zs);
+        throw;
+      }
+      out.resize(grown);
     }
     // zlib counts in uInt: feed and drain at most 1 GiB at a time.
     const std::size_t chunk = 1u << 30;
@@ -44,7 +56,14 @@ std::string inflate(std::string_view data, const std::string& name, std::size_t 
     const uInt in_before = zs.avail_in, out_before = zs.avail_out;
     int rc = ::inflate(&zs, Z_NO_FLUSH);
     in_left -= in_before - zs.avail_in;
+    const std::size_t before = have;
     have += out_before - zs.avail_out;
+    if (text && scan::has_binary(std::string_view(out).substr(before, have - before))) {
+      inflateEnd(&zs);
+      out.resize(have);
+      std::string lf;
+      scan::check_text(scan::cr_only_to_lf(out, lf), name);  // throws, naming the byte's line
+    }
     if (rc == Z_STREAM_END) {
       // Concatenated members (gzip allows them); trailing zero padding is ignored.
       std::size_t pos = data.size() - in_left;

@@ -129,9 +129,19 @@ std::string_view cr_only_to_lf(std::string_view text, std::string& storage) {
   return storage;
 }
 
+namespace {
+// A control byte that is not whitespace: binary data.
+inline bool bad(unsigned char c) { return c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\v' && c != '\f'; }
+}  // namespace
+
+bool has_binary(std::string_view text) {
+  int hits = 0;  // branch-free (vectorises)
+  for (unsigned char c : text) hits |= bad(c);
+  return hits != 0;
+}
+
 void check_text(std::string_view text, const std::string& name) {
   // One branch-free pass per block (vectorises), the exact place only on failure.
-  auto bad = [](unsigned char c) { return c < 0x20 && c != '\t' && c != '\n' && c != '\r' && c != '\v' && c != '\f'; };
   const auto* s = reinterpret_cast<const unsigned char*>(text.data());
   const std::size_t n = text.size();
   constexpr std::size_t kBlock = 4096;

@@ -66,6 +66,10 @@ std::string quote(std::string_view tok);
 // calls it first, so a CR-only file reads like its LF twin.
 std::string_view cr_only_to_lf(std::string_view text, std::string& storage);
 
+// True when the bytes hold a control byte other than whitespace (what check_text
+// refuses): the readers test each piece as it arrives, so binary input stops at once.
+bool has_binary(std::string_view bytes);
+
 // Throws InputError(name, line, ...) for an empty (whitespace only) text or one
 // holding control bytes other than whitespace (binary data).
 void check_text(std::string_view text, const std::string& name);

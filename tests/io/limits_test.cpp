@@ -70,17 +70,24 @@ struct MemoryLimit {
 TEST(Limits, AmcFramesAreCountedAgainstTheMemoryLimit) {
   const Skeleton sk = read_asf(kData + "/mini.asf");
   ASSERT_EQ(sk.dofs, 9);
-  const std::size_t per_frame = 16 * (9 + 6);
-  const MemoryLimit limit(per_frame * 40);
-  EXPECT_EQ(parse_amc(mini_amc(40), sk, "m.amc").frames(), 40);
+  // Counted: the text, and per frame 8 bytes x (15 values + its frame number) in the
+  // parser's vectors (old and new while they grow: below 2 per frame) and in the Motion.
+  const std::size_t per_frame = 8 * (9 + 6 + 1);
+  const std::string t40 = mini_amc(40);
+  {
+    const MemoryLimit limit(t40.size() + 3 * per_frame * 40);
+    EXPECT_EQ(parse_amc(t40, sk, "m.amc").frames(), 40);
+  }
+  const std::size_t tight = t40.size() + 2 * per_frame * 40 - 1;  // not even the vectors and the Motion
+  const MemoryLimit limit(tight);
   try {
-    parse_amc(mini_amc(41), sk, "m.amc");
-    FAIL() << "41 frames passed a limit of 40";
+    parse_amc(t40, sk, "m.amc");
+    FAIL() << "40 frames passed a limit of less than their text and values";
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), "m.amc");
-    EXPECT_EQ(e.line(), 3 + 40 * 6);  // the line of frame number 41
+    EXPECT_GT(e.line(), 2);
     const std::string m = e.message();
-    EXPECT_NE(m.find("memory limit of 9.38 KiB"), std::string::npos) << m;
+    EXPECT_NE(m.find("memory limit of " + size_text(static_cast<double>(tight))), std::string::npos) << m;
     EXPECT_NE(m.find("--max-memory"), std::string::npos) << m;
     EXPECT_NE(m.find("POSEGEO_MAX_MEMORY"), std::string::npos) << m;
   }
@@ -97,12 +104,13 @@ TEST(Limits, BvhFramesAreCountedAgainstTheMemoryLimit) {
     for (int f = 0; f < frames; ++f) t += "0 0 0 0 0 0 0 0 0\n";
     return t;
   };
-  const MemoryLimit limit(16 * 9 * 25);
-  EXPECT_EQ(parse_bvh(bvh(25), "m.bvh").frames(), 25);
   // The frames are counted, not the header trusted: a header claiming 10^9 frames
   // fails at frame 26, not at the end of the file ("file ends after 26 of ...").
   std::string lying = bvh(26);
   lying.replace(lying.find("Frames: 26"), 10, "Frames: 1000000000");
+  // The text (the longest of the three) and 25 frames' values twice.
+  const MemoryLimit limit(lying.size() + 16 * 9 * 25);
+  EXPECT_EQ(parse_bvh(bvh(25), "m.bvh").frames(), 25);
   for (const std::string& t : {bvh(26), lying}) {
     try {
       parse_bvh(t, "m.bvh");

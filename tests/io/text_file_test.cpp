@@ -7,12 +7,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include "posegeo/error.hpp"
 #include "posegeo/io/text_file.hpp"
+#include "posegeo/limits.hpp"
 #include "../../src/io/text_scan.hpp"
 
 namespace posegeo {
@@ -87,6 +89,53 @@ TEST(ReadFile, BrokenGzipAndMissingFilesAreInputErrors) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.message(), "truncated gzip data");
   }
+}
+
+// What a reader holds counts against the memory limit as it reads, and a text
+// file's binary bytes stop it at once: inputs that never end (/dev/zero, a FIFO
+// fed by `yes`) end. Time under 2 s as a bound on a hang, not a benchmark.
+TEST(ReadFile, InputsThatNeverEndStopAtTheLimit) {
+  set_memory_limit(std::size_t{8} << 20);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    read_file("/dev/zero");
+    ADD_FAILURE() << "/dev/zero read whole";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "/dev/zero");
+    EXPECT_EQ(e.message().rfind("reading more than 4 MiB needs 12 MiB, more than posegeo's memory limit of 8 MiB", 0),
+              0u)
+        << e.message();
+  }
+  try {
+    read_text_file("/dev/zero");
+    ADD_FAILURE() << "/dev/zero read as text";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/zero:1: not a text file (byte 0x00)");
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  // gzip: the inflated text counts (with the compressed bytes), and is checked as it comes.
+  const std::string d = tmpdir("endless");
+  spit(d + "/y", std::string(std::size_t{40} << 20, 'y'));
+  std::string z = std::string(1000, 'x') + '\n' + std::string(std::size_t{40} << 20, '\0');
+  spit(d + "/z", z);
+  ASSERT_EQ(std::system(("gzip -1 '" + d + "/y' '" + d + "/z'").c_str()), 0);
+  try {
+    read_text_file(d + "/y.gz");
+    ADD_FAILURE() << "40 MiB inflated under an 8 MiB limit";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), d + "/y.gz");
+    EXPECT_NE(e.message().find("more than posegeo's memory limit of 8 MiB"), std::string::npos) << e.message();
+    EXPECT_EQ(e.message().rfind("inflating ", 0), 0u) << e.message();
+  }
+  set_memory_limit(std::size_t{1} << 30);
+  try {
+    read_text_file(d + "/z.gz");
+    ADD_FAILURE() << "binary gzip data read as text";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), d + "/z.gz:2: not a text file (byte 0x00)");
+  }
+  EXPECT_EQ(read_file(d + "/z.gz"), z);  // binary is fine where no text is expected
+  set_memory_limit(0);
 }
 
 TEST(WriteFileAtomic, WritesReplacesAndLeavesNoTemporary) {

@@ -7,8 +7,12 @@
 namespace posegeo {
 
 // Reads a file whole; gzip data (by magic bytes) is inflated. Throws InputError
-// naming the file when it cannot be read or is corrupt.
+// naming the file when it cannot be read or is corrupt, or when what it holds
+// while reading would pass memory_limit() (an input that never ends stops there).
 std::string read_file(const std::string& path);
+// The same for a text file: binary bytes are refused as they arrive (InputError
+// "FILE:LINE: not a text file (byte 0x00)"), not after the whole read.
+std::string read_text_file(const std::string& path);
 
 // Writes `contents` to a temporary file beside `path`, then renames it over
 // `path`: readers see the old file or the whole new one, never a part. A failure

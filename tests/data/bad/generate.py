@@ -221,6 +221,13 @@ deep.append('End Site\n{\nOFFSET 0 1 0\n}\n' + '}\n' * 10001)
 deep.append('MOTION\nFrames: 1\nFrame Time: 0.01\n' + '0 ' * 10003 + '\n')
 put('deep_chain.bvh.gz', ''.join(deep), 'bvh', 0, '', 0)
 
+# Binary bytes are refused as they arrive, not after the whole read: a gzip whose
+# text turns into 16 MiB of NULs (as /dev/zero would go on for ever) stops at the first.
+put('zeros_in_gzip.bvh.gz', BVH.encode() + bytes(16 << 20), 'bvh', 3, 'not a text file (byte 0x00)',
+    BVH.count('\n') + 1)
+put('zeros_after_text.amc', AMC.encode() + bytes(4096), 'amc', 3, 'not a text file (byte 0x00)',
+    AMC.count('\n') + 1, A)
+
 with open(os.path.join(HERE, 'EXPECTED.tsv'), 'w') as f:
     f.write('file\tkind\tasf\texit_code\tmessage\tline\n')
     for r in rows:
