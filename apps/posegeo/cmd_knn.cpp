@@ -17,6 +17,7 @@
 #include "posegeo/io/npy.hpp"
 #include "posegeo/io/text_file.hpp"
 #include "posegeo/knn.hpp"
+#include "posegeo/limits.hpp"
 #include "posegeo/pose_ref.hpp"
 #include "posegeo/pose_set.hpp"
 #include "progress.hpp"
@@ -132,6 +133,11 @@ void run_knn(const KnnArgs& args) {
   const bool graph = args.queries.empty();
   const std::size_t nq = graph ? db.rows.size() : static_cast<std::size_t>(qthetas.rows());
 
+  // The results, queries x k indices and distances (8 bytes each), within the limit;
+  // a k past the rows is the library's usage error, before anything is allocated.
+  if (static_cast<std::size_t>(args.k) <= db.rows.size() - (graph ? 1 : 0))
+    check_memory(16.0 * static_cast<double>(nq) * args.k,
+                 "the " + std::to_string(nq) + " x " + std::to_string(args.k) + " result", "");
   Progress progress("knn " + std::string(metric_name(metric)), nq);
   o.progress = [&](std::size_t done, std::size_t) { progress.update(done); };
   const auto t0 = std::chrono::steady_clock::now();

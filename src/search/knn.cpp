@@ -383,14 +383,15 @@ struct KnnIndex::Impl {
     if (graph && first > n) throw UsageError("knn: graph rows from " + std::to_string(first) + " of " + std::to_string(n));
     const std::size_t q_first = graph ? first : 0,
                       nq = graph ? std::min(count, n - first) : static_cast<std::size_t>(queries.rows());
+    // k against the rows before the queries × k results are allocated.
+    if (nq > 0 && static_cast<std::size_t>(o.k) > n - (graph ? 1 : 0))
+      throw UsageError("knn: k = " + std::to_string(o.k) + " but the database has only " +
+                       std::to_string(n - (graph ? 1 : 0)) + " candidate rows");
     KnnResult r;
     r.indices.resize(static_cast<Eigen::Index>(nq), o.k);
     r.distances.resize(static_cast<Eigen::Index>(nq), o.k);
     r.pairs_total = graph ? nq * (n - (n > 0)) : nq * n;
     if (nq == 0) return r;
-    if (static_cast<std::size_t>(o.k) > n - (graph ? 1 : 0))
-      throw UsageError("knn: k = " + std::to_string(o.k) + " but the database has only " +
-                       std::to_string(n - (graph ? 1 : 0)) + " candidate rows");
 
     // Query features: the database's varying columns (a column constant over the
     // database but not the queries is left out: the bound only gets weaker).
