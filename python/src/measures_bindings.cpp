@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "bindings.hpp"
+#include "interruptible.hpp"
 #include "posegeo/geodesic.hpp"
 #include "posegeo/measures.hpp"
 #include "posegeo/pairwise.hpp"
@@ -103,53 +104,26 @@ py::tuple geodesic_of(const Skeleton& s, const CArray& a, const CArray& b, int s
   return py::make_tuple(copy_rows(g.curve), r);
 }
 
-// Options of the matrix functions. Between tiles (at most every 0.1 s, from the
-// calling thread) pending signals are handled and the Python progress callback,
-// if any, is called with the GIL taken; a Ctrl-C or the callback's exception
-// stops the library's loop at once (Stop) and is raised when it has returned.
+// Options of the matrix functions, stopped by Ctrl-C or the progress callback
+// (interruptible.hpp).
 struct MatrixCall {
-  struct Stop {};
   PairwiseOptions options;
-  std::optional<py::function> callback;  // owned here, touched only with the GIL
-  std::exception_ptr error;
-  std::mutex mutex;
+  Interruptible stop;
 
   MatrixCall(const std::string& metric, int segments, bool limits, int threads, std::optional<py::function> progress)
-      : callback(std::move(progress)) {
+      : stop(std::move(progress)) {
     options.metric = parse_metric(metric);
     check_segments(segments);
     if (threads < 0) value_error("threads must be 0 (all cores) or positive (got " + std::to_string(threads) + ")");
     options.segments = segments;
     options.limits = limits;
     options.threads = threads;
-    // Copies of this std::function (inside the library) hold only `this`.
-    options.progress = [this](std::size_t done, std::size_t total) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!error) {
-        py::gil_scoped_acquire gil;
-        try {
-          if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-          if (callback) (*callback)(done, total);
-        } catch (...) {
-          error = std::current_exception();
-        }
-      }
-      if (error) throw Stop{};  // (the GIL is released again here)
-    };
+    options.progress = stop.hook();
   }
   // Runs the library's matrix function without the GIL; raises what stopped it.
   template <class F>
   Eigen::MatrixXd run(F&& compute) {
-    Eigen::MatrixXd D;
-    {
-      py::gil_scoped_release release;
-      try {
-        D = compute();
-      } catch (const Stop&) {
-      }
-    }
-    if (error) std::rethrow_exception(error);
-    return D;
+    return stop.run([&]() -> Eigen::MatrixXd { return compute(); });
   }
 };
 

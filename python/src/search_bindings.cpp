@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "interruptible.hpp"
 #include "posegeo/knn.hpp"
 
 namespace posegeo::python {
@@ -42,41 +43,16 @@ py::tuple knn_of(const Skeleton& s, const CArray& database, const std::optional<
   o.query_frames = ints(query_frames, "query_frames");
   o.window = window;
   if (o.window >= 0 && o.groups.empty()) value_error("window needs groups (and frames)");
-  std::exception_ptr error;
-  std::mutex mutex;
-  if (progress) {
-    o.progress = [&](std::size_t done, std::size_t total) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (error) return;
-      py::gil_scoped_acquire gil;
-      try {
-        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-        (*progress)(done, total);
-      } catch (...) {
-        error = std::current_exception();
-        throw std::runtime_error("stopped by the progress callback");
-      }
-    };
-  }
+  Interruptible stop(std::move(progress));
+  o.progress = stop.hook();
   auto db = as_poses(database, s, "database");
   KnnResult r;
   if (queries) {
     auto q = as_poses(*queries, s, "queries");
-    py::gil_scoped_release release;
-    try {
-      r = knn_search(s, db, q, o);
-    } catch (...) {
-      if (!error) throw;
-    }
+    r = stop.run([&] { return knn_search(s, db, q, o); });
   } else {
-    py::gil_scoped_release release;
-    try {
-      r = knn_graph(s, db, o);
-    } catch (...) {
-      if (!error) throw;
-    }
+    r = stop.run([&] { return knn_graph(s, db, o); });
   }
-  if (error) std::rethrow_exception(error);
   py::array_t<std::int64_t> idx({r.indices.rows(), r.indices.cols()});
   std::copy(r.indices.data(), r.indices.data() + r.indices.size(), idx.mutable_data());
   py::array dist = copy_rows(r.distances);
@@ -107,7 +83,10 @@ evaluated where its Euclidean lower bound does not rule a row out.
 Exclusions (leave-one-out): database row j is never a neighbour of query q when
 groups[j] == query_groups[q] and, with window >= 0, |frames[j] - query_frames[q]|
 <= window. For a graph, query_groups/query_frames default to groups/frames.
-`stats=True` adds {'pairs_evaluated', 'pairs_total'}. The GIL is released.)doc");
+`stats=True` adds {'pairs_evaluated', 'pairs_total'}. The GIL is released.
+`progress(done, total)`, if given, is called now and then; an exception it raises, or
+Ctrl-C (with or without a callback), stops the search at the next block of queries
+(at most every 0.1 s), not at its end.)doc");
 }
 
 }  // namespace posegeo::python

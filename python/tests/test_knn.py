@@ -94,3 +94,43 @@ def test_graph_in_scikit_learn(cmu16):
     # scikit-learn counts a sample as its own neighbour: n_neighbors <= k - 1.
     Y = Isomap(n_neighbors=7, n_components=2, metric="precomputed").fit_transform(Gw)
     assert Y.shape == (int(walk.sum()), 2) and np.all(np.isfinite(Y))
+
+
+@pytest.mark.parametrize("with_callback", [False, True])
+@pytest.mark.parametrize("graph", [False, True])
+def test_knn_stops_on_ctrl_c(two_bone, with_callback, graph):
+    # A geodesic k-NN (k = 200: the bound prunes little) over 3000 random rows lasts
+    # a minute (on two cores) unless stopped; Ctrl-C after 0.3 s must end it at the next block
+    # of queries (the 30 s here bounds a hang, it is not a benchmark), with or without
+    # a callback.
+    import os
+    import signal
+    import threading
+    import time
+
+    db = np.random.default_rng(7).uniform(-1, 1, (3000, two_bone.dofs))
+
+    def interrupt():
+        time.sleep(0.3)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)  # (a background shell ignores SIGINT)
+    try:
+        threading.Thread(target=interrupt, daemon=True).start()
+        progress = (lambda done, total: None) if with_callback else None
+        start = time.monotonic()
+        with pytest.raises(KeyboardInterrupt):
+            posegeo.knn(two_bone, db, None if graph else db.copy(), k=200, metric="geodesic", threads=1,
+                        progress=progress)
+        assert time.monotonic() - start < 30
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
+def test_knn_checks_k_before_allocating(two_bone):
+    # queries x k results would be 16 GB: refused as a usage error, not MemoryError.
+    db = np.zeros((10, two_bone.dofs))
+    with pytest.raises(ValueError, match="k = 100000000 but the database has only 9 candidate rows"):
+        posegeo.knn(two_bone, db, k=100_000_000)
+    with pytest.raises(ValueError, match="k = 100000000 but the database has only 10 candidate rows"):
+        posegeo.knn(two_bone, db, db, k=100_000_000)
