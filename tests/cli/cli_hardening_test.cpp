@@ -140,6 +140,86 @@ TEST_F(CliHardening, SignalsRemoveTemporariesAndExitWith128PlusTheSignal) {
   }
 }
 
+// A reader that goes away and `ulimit -f`: a write fails, the command says why
+// (exit 3) and leaves nothing; without posegeo's handling SIGPIPE / SIGXFSZ would
+// kill it with its temporaries in place.
+TEST_F(CliHardening, ABrokenPipeOrAFileTooLargeIsExit3AndLeavesNoTemporary) {
+  write_amc("m.amc", 300);  // the matrix: 128 + 300 * 300 * 8 bytes, more than a pipe holds
+  ASSERT_EQ(::mkfifo(p("D.fifo.npy").c_str(), 0600), 0);
+  const std::string cmd = quote(POSEGEO_CLI) + " " +
+                          matrix(p("m.amc"), "--threads 1 --out " + quote(p("D.fifo.npy")) + " --labels " + quote(p("L.tsv")));
+  auto r = posegeo::test::spawn("timeout 30 head -c 10 " + quote(p("D.fifo.npy")) + " >/dev/null & exec " + cmd);
+  EXPECT_EQ(r.signal, 0) << r.err;
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.err, "posegeo: " + p("D.fifo.npy") + ": cannot write: Broken pipe\n");
+  EXPECT_EQ(names(), (std::vector<std::string>{"D.fifo.npy", "m.amc"}));
+  // knn's first output a FIFO: its other two files are not published either.
+  ASSERT_EQ(::mkfifo(p("k.indices.npy").c_str(), 0600), 0);
+  r = posegeo::test::spawn("timeout 30 head -c 10 " + quote(p("k.indices.npy")) + " >/dev/null & exec " + quote(POSEGEO_CLI) +
+                           " knn --asf " + asf + " " + quote(p("m.amc")) + " --metric angle --k 100 --threads 1 --out " +
+                           quote(p("k")));
+  EXPECT_EQ(r.signal, 0) << r.err;
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.err, "posegeo: " + p("k.indices.npy") + ": cannot write: Broken pipe\n");
+  EXPECT_EQ(names(), (std::vector<std::string>{"D.fifo.npy", "k.indices.npy", "m.amc"}));
+  // ulimit -f 64: 32 KiB per file, less than the matrix's 720 KB.
+  spit(d / "D.npy", "old");
+  r = posegeo::test::spawn("ulimit -f 64 && exec " + quote(POSEGEO_CLI) + " " +
+                           matrix(p("m.amc"), "--out " + quote(p("D.npy")) + " --labels " + quote(p("L.tsv"))));
+  EXPECT_EQ(r.signal, 0) << r.err;
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.err, "posegeo: " + p("D.npy") + ": cannot write: File too large\n");
+  EXPECT_EQ(slurp(d / "D.npy"), "old");
+  EXPECT_EQ(names(), (std::vector<std::string>{"D.fifo.npy", "D.npy", "k.indices.npy", "m.amc"}));
+}
+
+// stdout into a reader that has gone (`| head`): posegeo ends quietly, as SIGPIPE
+// ends Unix tools, once its files are published, and leaves no temporary.
+TEST_F(CliHardening, StdoutWhoseReaderHasGoneEndsQuietlyAfterPublishing) {
+  write_amc("m.amc", 300);
+  auto r = posegeo::test::spawn("exec " + quote(POSEGEO_CLI) + " fk --asf " + asf + " " + quote(p("m.amc")), true);
+  EXPECT_EQ(r.signal, SIGPIPE) << r.exit_code << r.err;
+  EXPECT_EQ(r.err, "");
+  r = posegeo::test::spawn("exec " + quote(POSEGEO_CLI) + " knn --asf " + asf + " " + quote(p("m.amc")) +
+                               " --metric angle --k 3 --out " + quote(p("k")),
+                           true);
+  EXPECT_EQ(r.signal, SIGPIPE) << r.exit_code << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(names(), (std::vector<std::string>{"k.distances.npy", "k.indices.npy", "k.rows.tsv", "m.amc"}));
+  EXPECT_EQ(fs::file_size(d / "k.indices.npy"), 128u + 300 * 3 * 8);
+}
+
+// A legal name of 250 bytes: its temporary's name still fits in a folder entry.
+TEST_F(CliHardening, ALongOutputNameStillGetsATemporary) {
+  write_amc("m.amc", 4);
+  const std::string name = std::string(246, 'n') + ".npy", labels = std::string(240, 'l') + "\xc3\xa9\xc3\xa9.tsv";
+  auto r = cli(matrix(p("m.amc"), "--out " + quote(p(name)) + " --labels " + quote(p(labels))));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(fs::file_size(d / name), 128u + 4 * 4 * 8);
+  EXPECT_EQ(names(), (std::vector<std::string>{labels, "m.amc", name}));
+  // ... and a signal while it exists removes it (the cut name is registered too).
+  ASSERT_EQ(::mkfifo(p("L.fifo").c_str(), 0600), 0);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::signal(SIGTERM, SIG_DFL);
+    std::freopen("/dev/null", "w", stderr);
+    ::execl(POSEGEO_CLI, POSEGEO_CLI, "matrix", "--asf", (kData + "/mini.asf").c_str(), p("m.amc").c_str(),
+            "--metric", "angle", "--out", p(name).c_str(), "--labels", p("L.fifo").c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  bool seen = false;  // the temporary: a fifth name, holding ".tmp."
+  for (int i = 0; i < 6000 && !seen; ++i) {
+    for (const std::string& n : names()) seen = seen || n.find(".tmp.") != std::string::npos;
+    if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(seen);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGTERM);
+  EXPECT_EQ(names(), (std::vector<std::string>{"L.fifo", labels, "m.amc", name}));
+}
+
 // ---------------------------------------------------------------- numbers
 
 TEST_F(CliHardening, EveryNumberIsRangeCheckedOnce) {
@@ -173,6 +253,33 @@ TEST_F(CliHardening, EveryNumberIsRangeCheckedOnce) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["n"], 1);
 }
 
+// A size is a whole number of bytes or a number with a unit, spelt in decimal as
+// files spell numbers; a number >= 0 is any finite one, however small.
+TEST_F(CliHardening, SizesAndSmallNumbersAreCheckedWhateverTheirSpelling) {
+  write_amc("m.amc", 5);
+  const std::string out = "--out " + quote(p("D.npy"));
+  for (const std::string size : {"''", "0x10", "0x1p30", "1.9", "1.9e0", "inf", "nan", "-1G", "1e30", "'8 G'", "8GiB",
+                                 "0.0001K"}) {
+    auto r = cli(matrix(p("m.amc"), "--max-memory " + size + " " + out));
+    EXPECT_EQ(r.exit_code, 2) << size << "\n" << r.err;
+    EXPECT_NE(r.err.find("expected a size: a whole number of bytes"), std::string::npos) << size << "\n" << r.err;
+  }
+  for (const std::string size : {"1500000", "1e9", "1.5e6", "64M", "1.5G", "64GB", "0.5k"}) {
+    auto r = cli(matrix(p("m.amc"), "--max-memory " + size + " " + out));
+    EXPECT_EQ(r.exit_code, size == "0.5k" ? 3 : 0) << size << "\n" << r.err;  // 512 bytes: too little for the frames
+  }
+  const std::string pair = quote(p("m.amc@0")) + " " + quote(p("m.amc@1"));
+  auto r = cli("distance --asf " + asf + " " + pair + " --metric geodesic --max-seconds 1e-310 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["geodesic"]["status"], "time_limit");
+  EXPECT_EQ(cli("distance --asf " + asf + " " + pair + " --metric geodesic --max-seconds 1e-400").exit_code, 0);
+  for (const std::string bad : {"0x10", "1e999", "-1e-310", "''"}) {
+    r = cli("distance --asf " + asf + " " + pair + " --metric geodesic --max-seconds " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << "\n" << r.err;
+    EXPECT_NE(r.err.find("must be a finite number >= 0"), std::string::npos) << bad << "\n" << r.err;
+  }
+}
+
 TEST_F(CliHardening, TheMemoryLimitIsNamedWithHowToRaiseIt) {
   write_amc("m.amc", 100);  // frames: 100 * 15 values * 16 bytes = 24,000; matrix: 80,000 bytes
   const std::string out = "--out " + quote(p("D.npy"));
@@ -192,6 +299,73 @@ TEST_F(CliHardening, TheMemoryLimitIsNamedWithHowToRaiseIt) {
                          matrix(p("m.amc"), "--max-memory 1M " + out));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(fs::file_size(d / "D.npy"), 128u + 100 * 100 * 8);
+}
+
+// Inputs that never end stop at once (binary) or at the memory limit (text), and
+// what a reader holds while it reads and parses stays within the limit. Peak
+// memory is asserted as the limit plus 24 MiB of slack (the executable, its
+// libraries, the OpenMP runtime: about 10 MiB), wall time under 2 s as a bound on
+// a hang, not a benchmark.
+TEST_F(CliHardening, InputsThatNeverEndStopAtTheLimit) {
+  constexpr long kSlackKiB = 24 << 10, kLimitKiB = 64 << 10;
+  for (const std::string name : {"z.amc", "z.bvh", "z.asf"}) {  // (z.amc first: a z.asf beside it would be its own)
+    fs::create_symlink("/dev/zero", d / name);
+    const std::string args = name == "z.amc" ? "--asf " + asf + " " + quote(p(name)) : quote(p(name));
+    auto r = posegeo::test::spawn("exec " + quote(POSEGEO_CLI) + " info " + args + " --max-memory 64M");
+    EXPECT_EQ(r.exit_code, 3) << name << r.err;
+    EXPECT_EQ(r.err, "posegeo: " + p(name) + ":1: not a text file (byte 0x00)\n");
+    EXPECT_LT(r.seconds, 2.0) << name;
+    EXPECT_LT(r.max_rss_kib, kLimitKiB + kSlackKiB) << name;
+  }
+  // A FIFO fed by `yes`: text for ever, refused once the read would pass 64 MiB.
+  ASSERT_EQ(::mkfifo(p("y.bvh").c_str(), 0600), 0);
+  auto r = posegeo::test::spawn("timeout 30 yes > " + quote(p("y.bvh")) + " & exec " + quote(POSEGEO_CLI) + " info " +
+                                quote(p("y.bvh")) + " --max-memory 64M");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.err.rfind("posegeo: " + p("y.bvh") + ": reading more than 32 MiB needs 96 MiB, more than posegeo's "
+                        "memory limit of 64 MiB",
+                        0),
+            0u)
+      << r.err;
+  EXPECT_LT(r.max_rss_kib, kLimitKiB + kSlackKiB);
+  EXPECT_EQ(names(), (std::vector<std::string>{"y.bvh", "z.amc", "z.asf", "z.bvh"}));
+}
+
+TEST_F(CliHardening, AGzippedMotionCountsItsTextAgainstTheLimit) {
+  constexpr long kSlackKiB = 24 << 10, kLimitKiB = 64 << 10;
+  // 270,000 frames of mini.asf (15 values): 13 MB of text, 0.7 MB gzipped; its
+  // values (twice, 8 bytes each, with the frame numbers) and text pass 64 MiB.
+  for (const int frames : {270000, 100000}) {
+    SCOPED_TRACE(frames);
+    write_amc("big.amc", frames);
+    ASSERT_EQ(posegeo::test::run("gzip -f -1 " + quote(p("big.amc"))).exit_code, 0);
+    auto r = posegeo::test::spawn("exec " + quote(POSEGEO_CLI) + " info --json --asf " + asf + " " +
+                                  quote(p("big.amc.gz")) + " --max-memory 64M");
+    if (frames == 270000) {
+      EXPECT_EQ(r.exit_code, 3) << r.err;
+      EXPECT_EQ(r.err.rfind("posegeo: " + p("big.amc.gz") + ":", 0), 0u) << r.err;
+      EXPECT_NE(r.err.find("more than posegeo's memory limit of 64 MiB"), std::string::npos) << r.err;
+    } else {
+      EXPECT_EQ(r.exit_code, 0) << r.err;
+    }
+    EXPECT_LT(r.max_rss_kib, kLimitKiB + kSlackKiB);
+  }
+}
+
+TEST_F(CliHardening, KnnChecksKAgainstTheRowsBeforeAllocating) {
+  write_amc("m.amc", 20);
+  auto r = posegeo::test::spawn("exec " + quote(POSEGEO_CLI) + " knn --asf " + asf + " " + quote(p("m.amc")) +
+                                " --metric angle --k 100000000 --out " + quote(p("k")));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err, "posegeo: knn: k = 100000000 but the database has only 19 candidate rows\n");
+  EXPECT_LT(r.max_rss_kib, 64 << 10);  // queries x k results would be 32 GB
+  // A k within the rows whose results pass the memory limit: refused before the search.
+  write_amc("m.amc", 2000);
+  r = posegeo::test::spawn("exec " + quote(POSEGEO_CLI) + " knn --asf " + asf + " " + quote(p("m.amc")) +
+                           " --metric angle --k 1999 --max-memory 16M --out " + quote(p("k")));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("the 2000 x 1999 result needs"), std::string::npos) << r.err;
+  EXPECT_EQ(names(), (std::vector<std::string>{"m.amc"}));
 }
 
 // A BVH chain of `joints` joints with 3 rotations each (3·joints dofs, plus the
