@@ -315,7 +315,7 @@ TEST_F(CliHardening, InputsThatNeverEndStopAtTheLimit) {
     EXPECT_EQ(r.exit_code, 3) << name << r.err;
     EXPECT_EQ(r.err, "posegeo: " + p(name) + ":1: not a text file (byte 0x00)\n");
     EXPECT_LT(r.seconds, 2.0) << name;
-    EXPECT_LT(r.max_rss_kib, kLimitKiB + kSlackKiB) << name;
+    if (posegeo::test::kPeakMemoryIsMeaningful) EXPECT_LT(r.max_rss_kib, kLimitKiB + kSlackKiB) << name;
   }
   // A FIFO fed by `yes`: text for ever, refused once the read would pass 64 MiB.
   ASSERT_EQ(::mkfifo(p("y.bvh").c_str(), 0600), 0);
@@ -327,7 +327,7 @@ TEST_F(CliHardening, InputsThatNeverEndStopAtTheLimit) {
                         0),
             0u)
       << r.err;
-  EXPECT_LT(r.max_rss_kib, kLimitKiB + kSlackKiB);
+  if (posegeo::test::kPeakMemoryIsMeaningful) EXPECT_LT(r.max_rss_kib, kLimitKiB + kSlackKiB);
   EXPECT_EQ(names(), (std::vector<std::string>{"y.bvh", "z.amc", "z.asf", "z.bvh"}));
 }
 
@@ -348,7 +348,7 @@ TEST_F(CliHardening, AGzippedMotionCountsItsTextAgainstTheLimit) {
     } else {
       EXPECT_EQ(r.exit_code, 0) << r.err;
     }
-    EXPECT_LT(r.max_rss_kib, kLimitKiB + kSlackKiB);
+    if (posegeo::test::kPeakMemoryIsMeaningful) EXPECT_LT(r.max_rss_kib, kLimitKiB + kSlackKiB);
   }
 }
 
@@ -358,7 +358,7 @@ TEST_F(CliHardening, KnnChecksKAgainstTheRowsBeforeAllocating) {
                                 " --metric angle --k 100000000 --out " + quote(p("k")));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_EQ(r.err, "posegeo: knn: k = 100000000 but the database has only 19 candidate rows\n");
-  EXPECT_LT(r.max_rss_kib, 64 << 10);  // queries x k results would be 32 GB
+  if (posegeo::test::kPeakMemoryIsMeaningful) EXPECT_LT(r.max_rss_kib, 64 << 10);  // queries x k results would be 32 GB
   // A k within the rows whose results pass the memory limit: refused before the search.
   write_amc("m.amc", 2000);
   r = posegeo::test::spawn("exec " + quote(POSEGEO_CLI) + " knn --asf " + asf + " " + quote(p("m.amc")) +

@@ -55,6 +55,20 @@ inline ProcessResult run(const std::string& command) {
 // The posegeo executable under test.
 inline ProcessResult cli(const std::string& args) { return run(quote(POSEGEO_CLI) + " " + args); }
 
+// Under AddressSanitizer (scripts/sanitize-tests) a process's resident memory is
+// mostly shadow memory and quarantined blocks: peak-memory bounds are not checked there.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kPeakMemoryIsMeaningful = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kPeakMemoryIsMeaningful = false;
+#else
+inline constexpr bool kPeakMemoryIsMeaningful = true;
+#endif
+#else
+inline constexpr bool kPeakMemoryIsMeaningful = true;
+#endif
+
 // How a process run by spawn() ended, and what it took.
 struct Spawned {
   int exit_code = -1;    // -1 when killed by a signal
