@@ -7,6 +7,7 @@
 #include "posegeo/error.hpp"
 #include "posegeo/io/text_file.hpp"
 #include "posegeo/kinematics.hpp"
+#include "posegeo/limits.hpp"
 
 namespace posegeo::cli {
 
@@ -52,6 +53,8 @@ void emit(const FkArgs& a, const std::vector<std::string>& names, const std::vec
     for (const auto& n : names)
       for (const char* axis : {"_x", "_y", "_z"}) text.append(",").append(csv_field(n + axis));
     text += '\n';
+    // Room for every row at once (counted in run_fk), so the text never regrows.
+    text.reserve(text.size() + idx.size() * (21 + 25 * static_cast<std::size_t>(3 * names.size())));
     for (std::size_t f = 0; f < idx.size(); ++f) {
       text += std::to_string(idx[f]);
       for (int j = 0; j < pos[f].rows(); ++j)
@@ -70,6 +73,12 @@ void run_fk(const FkArgs& a) {
   const Motion& m = loader.motion(a.motion);
   const std::vector<int> picked = frame_selection(a.frames).apply(m.frames(), m.fps, a.motion);
   const std::vector<long> idx(picked.begin(), picked.end());
+  // What fk holds besides the motion: the positions (8 bytes a number, 64 a frame),
+  // their text (at most 25 bytes a number: a shortest round trip and a comma) and
+  // for --json its tree (about 100 bytes a number, measured).
+  const double frames = static_cast<double>(idx.size()), numbers = frames * s.joints() * 3;
+  check_memory(numbers * (8 + 25 + (a.json ? 100 : 0)) + frames * 64,
+               "the positions of " + std::to_string(idx.size()) + " frames", a.motion);
   std::vector<Positions> pos;
   for (long f : idx) {
     Eigen::VectorXd theta = m.theta.row(f).transpose();

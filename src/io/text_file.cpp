@@ -87,7 +87,9 @@ std::string read_file(const std::string& path) { return read_whole(path, false);
 std::string read_text_file(const std::string& path) { return read_whole(path, true); }
 
 void write_file_atomic(const std::string& path, const std::string& contents) {
-  write_files_atomic({{path, contents}});
+  OutputFiles out;  // (not through write_files_atomic: its list would copy the contents)
+  out.write(out.open(path), contents);
+  out.publish();
 }
 
 void write_files_atomic(const std::vector<std::pair<std::string, std::string>>& files) {

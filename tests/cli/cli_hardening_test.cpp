@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -350,6 +351,25 @@ TEST_F(CliHardening, AGzippedMotionCountsItsTextAgainstTheLimit) {
     }
     if (posegeo::test::kPeakMemoryIsMeaningful) EXPECT_LT(r.max_rss_kib, kLimitKiB + kSlackKiB);
   }
+}
+
+// fk holds the positions and their text (and --json's tree) besides the motion:
+// counted before they are made, the text never regrown nor copied to be written.
+TEST_F(CliHardening, FkCountsItsPositionsAndTheirText) {
+  constexpr long kSlackKiB = 24 << 10, kLimitKiB = 64 << 10;
+  write_amc("m.amc", 100000);  // 6 joints: 1.8 million numbers, 31 MB of CSV
+  const std::string fk = "exec " + quote(POSEGEO_CLI) + " fk --asf " + asf + " " + quote(p("m.amc")) +
+                         " --max-memory 64M --out " + quote(p("F.csv"));
+  auto r = posegeo::test::spawn(fk);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  if (posegeo::test::kPeakMemoryIsMeaningful) EXPECT_LT(r.max_rss_kib, kLimitKiB + kSlackKiB);  // was 148 MiB
+  const std::string csv = slurp(d / "F.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 100001);
+  r = posegeo::test::spawn(fk + " --json");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.err.rfind("posegeo: " + p("m.amc") + ": the positions of 100000 frames needs ", 0), 0u) << r.err;
+  if (posegeo::test::kPeakMemoryIsMeaningful) EXPECT_LT(r.max_rss_kib, kLimitKiB + kSlackKiB);  // was 208 MiB
+  EXPECT_EQ(names(), (std::vector<std::string>{"F.csv", "m.amc"}));
 }
 
 TEST_F(CliHardening, KnnChecksKAgainstTheRowsBeforeAllocating) {
