@@ -227,3 +227,19 @@ def test_cmu_load(run16, data_dir):
     # Same trial, retargeted onto its own skeleton: unchanged.
     r = posegeo.retarget(run16.motion, s, s)
     np.testing.assert_array_equal(r.theta, run16.motion.theta)
+
+
+def test_inputs_that_never_end_stop_at_once(tmp_path, two_bone):
+    # /dev/zero as a motion or skeleton: refused at the first read (binary bytes
+    # are checked as they arrive), not after reading gigabytes. The 2 s bound is
+    # a bound on a hang, not a benchmark.
+    import time
+    for name in ("z.bvh", "z.asf", "z.amc"):
+        (tmp_path / name).symlink_to("/dev/zero")
+    start = time.monotonic()
+    for load in (lambda: posegeo.load_bvh(tmp_path / "z.bvh"), lambda: posegeo.load_asf(tmp_path / "z.asf"),
+                 lambda: posegeo.load_amc(tmp_path / "z.amc", two_bone)):
+        with pytest.raises(posegeo.FormatError) as info:
+            load()
+        assert info.value.line == 1 and info.value.message == "not a text file (byte 0x00)"
+    assert time.monotonic() - start < 2
