@@ -27,7 +27,7 @@ struct LoadArgs {
   std::optional<double> source_fps;
   double position_tolerance = BvhReading{}.position_tolerance;
   std::string position_channels;  // "" or "ignore"
-  std::string max_memory;  // --max-memory SIZE (limits.hpp), applied by make_loader
+  std::optional<std::string> max_memory;  // --max-memory SIZE (limits.hpp), applied by make_loader ("" is no size)
 };
 void add_load_options(CLI::App* cmd, LoadArgs& args, const std::string& asf_help =
                       "Reference model, .asf or .bvh (default: the first motion's own)");
@@ -89,6 +89,11 @@ void require_finite(const Eigen::DenseBase<Derived>& values, const std::string& 
 }
 
 // SIGINT, SIGTERM, SIGHUP: every temporary output is deleted and posegeo exits at
-// once with 128 + the signal (130, 143, 129). main() installs it first.
+// once with 128 + the signal (130, 143, 129). SIGPIPE and SIGXFSZ are ignored, so
+// a write fails instead (exit 3). main() installs it first.
 void install_signal_handlers();
+// True when stdout is a pipe or socket whose reader has gone (`| head`).
+bool stdout_reader_gone();
+// Ends posegeo as SIGPIPE ends Unix tools (quietly, status 128 + 13), temporaries removed.
+[[noreturn]] void end_as_by_sigpipe();
 }  // namespace posegeo::cli

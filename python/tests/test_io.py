@@ -252,3 +252,17 @@ def test_writers_never_replace_their_inputs(two_bone, two_bone_path, tmp_path, r
     with pytest.raises(ValueError, match="is the input"):
         posegeo.write_bvh(tmp_path / "c.bvh", b)
     assert not list(tmp_path.glob("*.tmp*"))
+def test_inputs_that_never_end_stop_at_once(tmp_path, two_bone):
+    # /dev/zero as a motion or skeleton: refused at the first read (binary bytes
+    # are checked as they arrive), not after reading gigabytes. The 2 s bound is
+    # a bound on a hang, not a benchmark.
+    import time
+    for name in ("z.bvh", "z.asf", "z.amc"):
+        (tmp_path / name).symlink_to("/dev/zero")
+    start = time.monotonic()
+    for load in (lambda: posegeo.load_bvh(tmp_path / "z.bvh"), lambda: posegeo.load_asf(tmp_path / "z.asf"),
+                 lambda: posegeo.load_amc(tmp_path / "z.amc", two_bone)):
+        with pytest.raises(posegeo.FormatError) as info:
+            load()
+        assert info.value.line == 1 and info.value.message == "not a text file (byte 0x00)"
+    assert time.monotonic() - start < 2
