@@ -520,6 +520,11 @@ std::string format_bvh(const BvhMotion& bvh) {
       if (open.empty() || bvh.joints[jt.parent].end_site)
         throw InputError(bvh.source, 0, "BVH joints are not in file order");
     }
+    // A name the reader would take apart or refuse is refused here (renaming would break
+    // matching by name): one token, not '{'.
+    if (!jt.end_site && (jt.name.empty() || jt.name == "{" || jt.name.find_first_of(" \t\r\n\v\f") != std::string::npos))
+      throw InputError(bvh.source, 0, "bone '" + jt.name + "' cannot be written to BVH: a BVH joint name is one "
+                                      "token (no white space) and not '{'");
     indent(open.size());
     if (j == 0) out += "ROOT " + jt.name + "\n";
     else if (jt.end_site) out += "End Site\n";

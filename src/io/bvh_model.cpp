@@ -231,7 +231,11 @@ BvhMotion make_bvh(const Motion& motion, const Skeleton& model) {
     j.parent = b.parent + r + 1;
     j.offset = b.bvh_offset;
     for (int c : b.bvh_channels) j.channels.push_back(static_cast<BvhChannel>(c));
-    j.end_site = j.channels.empty() && children[i] == 0 && b.bvh_channels.empty();
+    // An End Site reads back named "<parent>_end": a leaf with no channels is written as one
+    // only under that name; any other (a leaf JOINT with CHANNELS 0) stays a JOINT, so the
+    // written file reads back as the same skeleton, names included.
+    const std::string& parent_name = b.parent >= 0 ? model.bones[b.parent].name : model.root.name;
+    j.end_site = j.channels.empty() && children[i] == 0 && b.bvh_channels.empty() && b.name == parent_name + "_end";
     bvh.joints.push_back(std::move(j));
   }
   bvh.lay_out_channels(motion.frames());

@@ -202,5 +202,44 @@ TEST(Bvh, ToBvhNeedsTheSkeletonsDofs) {
   EXPECT_THROW(to_bvh(m, sk), InputError);
 }
 
+
+// A written file reads back as the same skeleton (issue 22): a leaf JOINT with CHANNELS 0
+// keeps its name (it is not written as an End Site, which reads back as "<parent>_end"),
+// and a name the BVH reader cannot carry is refused at write time, naming the bone.
+TEST(BvhWrite, ALeafJointWithNoChannelsKeepsItsName) {
+  const std::string text =
+      "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "JOINT Head\n{\nOFFSET 0 2 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "JOINT HeadTop\n{\nOFFSET 0 1 0\nCHANNELS 0\n}\n"
+      "End Site\n{\nOFFSET 1 0 0\n}\n}\n}\n"
+      "MOTION\nFrames: 2\nFrame Time: 0.1\n0 0 0 0 0 0\n10 20 30 40 50 60\n";
+  const BvhMotion bvh = parse_bvh(text, "leaf.bvh");
+  const Skeleton s = bvh_skeleton(bvh);
+  const BvhMotion back = parse_bvh(format_bvh(make_bvh(bvh_motion(bvh, s), s)), "back.bvh");
+  ASSERT_EQ(back.num_joints(), bvh.num_joints());
+  for (int j = 0; j < bvh.num_joints(); ++j) {
+    EXPECT_EQ(back.joints[j].name, bvh.joints[j].name) << j;
+    EXPECT_EQ(back.joints[j].end_site, bvh.joints[j].end_site) << j;
+  }
+  std::string why;
+  EXPECT_TRUE(same_topology(bvh_skeleton(back), s, &why)) << why;
+}
+
+TEST(BvhWrite, ANameBvhCannotCarryIsRefusedNamingTheBone) {
+  Skeleton sk = read_asf(kData + "/mini.asf");
+  const Motion m = read_amc(kData + "/mini.amc", sk);
+  for (const char* bad : {"{", "two words"}) {
+    Skeleton renamed = sk;
+    renamed.bones[0].name = bad;
+    renamed.finalize();
+    try {
+      format_bvh(to_bvh(m, renamed));
+      FAIL() << "wrote a bone named '" << bad << "'";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("bone '") + bad + "' cannot be written to BVH"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace posegeo
