@@ -66,7 +66,7 @@ void add_distance(CLI::App& app) {
                       "All but geodesic take microseconds; the default includes the exact geodesic, a solve that "
                       "grows with dofs^2 x segments (milliseconds for CMU, minutes for 900 dofs; memory-checked, "
                       "docs/limits.md)");
-  cmd->add_flag("--json", a->json, "Print one JSON object");
+  add_json_option(cmd, a->json);
   cmd->callback([a] { run_distance(*a); });
 }
 

@@ -100,7 +100,7 @@ void add_fk(CLI::App& app) {
   add_frame_options(cmd, a->frames);
   cmd->add_option("--out", a->out, "Write the CSV (or with --json the JSON) to this file instead of stdout");
   cmd->add_flag("--global", a->global, "Keep the root's position and orientation");
-  cmd->add_flag("--json", a->json, "Print one JSON object instead of CSV");
+  add_json_option(cmd, a->json, "one JSON object instead of CSV");
   cmd->callback([a] { run_fk(*a); });
 }
 

@@ -82,7 +82,7 @@ void add_geodesic(CLI::App& app) {
   add_measure_options(cmd, a->measure, Metrics::None);
   cmd->add_option("--out", a->out, "Output motion: .amc, .amc.gz or .bvh")->required();
   cmd->add_flag("--line", a->line, "Write the straight line in angle space instead");
-  cmd->add_flag("--json", a->json, "Print one JSON object");
+  add_json_option(cmd, a->json);
   cmd->callback([a] { run_geodesic(*a); });
 }
 

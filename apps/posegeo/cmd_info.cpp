@@ -76,7 +76,7 @@ void add_info(CLI::App& app) {
   auto* cmd = app.add_subcommand("info", "Show what a skeleton (and a motion) hold");
   add_load_options(cmd, a->load, "Model file, .asf or .bvh (default: the motion's own)");
   cmd->add_option("motion", a->motion, "Motion file (.amc, .amc.gz, .bvh)");
-  cmd->add_flag("--json", a->json, "Print one JSON object");
+  add_json_option(cmd, a->json);
   cmd->callback([a] {
     if (a->load.asf.empty() && a->motion.empty()) throw UsageError("info needs --asf S.asf or a motion file");
     run_info(*a);

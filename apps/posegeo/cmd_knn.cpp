@@ -223,7 +223,7 @@ void add_knn(CLI::App& app) {
   cmd->add_option("--out", a->out, "Output prefix: PREFIX.indices.npy, PREFIX.distances.npy, PREFIX.rows.tsv")
       ->required();
   add_threads_option(cmd, a->threads);
-  cmd->add_flag("--json", a->json, "Print one JSON object");
+  add_json_option(cmd, a->json);
   cmd->callback([a] { as_job([&] { run_knn(*a); }); });
 }
 

@@ -155,7 +155,7 @@ void add_matrix(CLI::App& app) {
   cmd->add_option("--out", a->out, "Output matrix, float64 .npy (several metrics: OUT.<metric>.npy)")->required();
   cmd->add_option("--labels", a->labels, "Also write row, file, index, time, trial of every row (.tsv)");
   add_threads_option(cmd, a->threads);
-  cmd->add_flag("--json", a->json, "Print one JSON object");
+  add_json_option(cmd, a->json);
   cmd->callback([a] { as_job([&] { run_matrix(*a); }); });
 }
 

@@ -55,7 +55,7 @@ void add_reproduce(CLI::App& app) {
   cmd->add_flag("--exact", a->exact, "Also the exact geodesic in classification and clustering (slow)");
   cmd->add_flag("--no-figures", a->no_figures, "Skip the matplotlib figures");
   add_threads_option(cmd, a->threads);
-  cmd->add_flag("--json", a->json, "Print results.json on stdout");
+  add_json_option(cmd, a->json, "results.json");
   cmd->callback([a] { run_reproduce(*a); });
 }
 

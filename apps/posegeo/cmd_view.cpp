@@ -195,7 +195,7 @@ CLI::App* common(CLI::App* cmd, const std::shared_ptr<ViewArgs>& a) {
   add_load_options(cmd, a->load);
   cmd->add_option("--out", a->out, "Output page (.html), self-contained")->required();
   cmd->add_option("--title", a->title, "Title shown at the top of the page");
-  cmd->add_flag("--json", a->json, "Print one JSON object");
+  add_json_option(cmd, a->json);
   return cmd;
 }
 

@@ -86,6 +86,10 @@ void add_max_seconds_option(CLI::App* cmd, double& seconds) {
       ->check(non_negative());
 }
 
+void add_json_option(CLI::App* cmd, bool& json, const std::string& what) {
+  cmd->add_flag("--json", json, "Print " + what + " on stdout");
+}
+
 void add_threads_option(CLI::App* cmd, int& threads) {
   cmd->add_option("--threads", threads, "Threads to use (default: $OMP_NUM_THREADS, else all cores)")
       ->check(CLI::Range(0, kMaxThreads));

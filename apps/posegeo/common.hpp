@@ -42,6 +42,8 @@ struct FrameArgs {
 void add_frame_options(CLI::App* cmd, FrameArgs& args, bool rates = true);
 FrameSelection frame_selection(const FrameArgs& args);
 
+// --json: print one JSON object on stdout (`what` says which, e.g. "results.json").
+void add_json_option(CLI::App* cmd, bool& json, const std::string& what = "one JSON object");
 // --threads T (default: $OMP_NUM_THREADS, else all cores: thread_count()).
 void add_threads_option(CLI::App* cmd, int& threads);
 // A finite number ≥ 0 (CLI11's NonNegativeNumber would print the range up to DBL_MAX).
