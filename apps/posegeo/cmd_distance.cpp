@@ -23,16 +23,18 @@ struct DistanceArgs {
 
 void run_distance(const DistanceArgs& args) {
   const std::vector<Metric> metrics = metric_list(args.measure);
-  for (Metric m : metrics) measure_spec(args.measure, m);  // every option checked before any work
+  std::vector<MeasureSpec> specs;  // every option checked before any work
+  for (Metric m : metrics) specs.push_back(measure_spec(args.measure, m));
   MotionLoader loader = make_loader(args.load);
   const Skeleton& s = loader.model(parse_pose_ref(args.a).file);
   const Eigen::VectorXd a = loader.pose(args.a), b = loader.pose(args.b);
 
   Json distances = Json::object();
   std::optional<GeodesicSummary> summary;
-  for (Metric m : metrics) {
+  for (const MeasureSpec& spec : specs) {
+    const Metric m = spec.metric;
     // The library's report: the pair in the direction every measure takes it (a matrix entry's bits).
-    DistanceReport r = distance_report(s, a, b, measure_spec(args.measure, m));
+    DistanceReport r = distance_report(s, a, b, spec);
     if (r.geodesic) summary = std::move(r.geodesic);
     require_finite(r.value, "the " + std::string(metric_name(m)) + " distance", {s.source, args.a, args.b});
     distances[std::string(metric_name(m))] = r.value;

@@ -16,8 +16,6 @@
 #include "posegeo/dataset/data_path.hpp"
 #include "posegeo/dataset/knn_files.hpp"
 #include "posegeo/core/error.hpp"
-#include "posegeo/io/npy.hpp"
-#include "posegeo/io/text_file.hpp"
 #include "posegeo/search/knn.hpp"
 #include "posegeo/core/limits.hpp"
 #include "posegeo/core/pose_ref.hpp"

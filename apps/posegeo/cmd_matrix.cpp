@@ -42,7 +42,8 @@ std::string out_path(const std::string& out, Metric m, bool several) {
 
 void run_matrix(const MatrixArgs& args) {
   const std::vector<Metric> metrics = metric_list(args.measure);
-  for (Metric m : metrics) measure_spec(args.measure, m);  // every option checked before any work
+  std::vector<MeasureSpec> specs;  // every option checked before any work
+  for (Metric m : metrics) specs.push_back(measure_spec(args.measure, m));
   const bool several = metrics.size() > 1;
   if (args.out.size() < 4 || args.out.compare(args.out.size() - 4, 4, ".npy") != 0)
     throw UsageError("--out " + args.out + ": expected a .npy path");
@@ -97,7 +98,7 @@ void run_matrix(const MatrixArgs& args) {
     const Metric metric = metrics[k];
     Progress progress("matrix " + std::string(metric_name(metric)), pairs);
     PairwiseOptions o;
-    static_cast<MeasureSpec&>(o) = measure_spec(args.measure, metric);
+    static_cast<MeasureSpec&>(o) = specs[k];
     if (metric == Metric::Geodesic && !in_job()) o.geodesic_status_counts = &status_counts;
     o.threads = threads;
     o.progress = [&](std::size_t done, std::size_t) { progress.update(done); };

@@ -3,13 +3,11 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <filesystem>
-#include <map>
 #include <optional>
 
 #include "bindings.hpp"
 #include "posegeo/dataset/frame_selection.hpp"
 #include "posegeo/core/error.hpp"
-#include "posegeo/io/amc.hpp"
 #include "posegeo/io/output_files.hpp"
 #include "view/view.hpp"  // the viewer layer's scene data is JSON: private (src/, posegeo_internal)
 
